@@ -1,0 +1,469 @@
+// p3dt — periodic Delaunay triangulations of the 3D flat torus.
+// SPDX-License-Identifier: MIT
+#ifndef P3DT_PERIODIC_3_DELAUNAY_TRIANGULATION_3_H
+#define P3DT_PERIODIC_3_DELAUNAY_TRIANGULATION_3_H
+
+#include <p3dt/Periodic_3_Delaunay_triangulation_traits_3.h>
+#include <p3dt/Periodic_3_offset_3.h>
+#include <p3dt/Periodic_3_triangulation_ds_cell_base_3.h>
+#include <p3dt/Periodic_3_triangulation_ds_vertex_base_3.h>
+#include <p3dt/internal/Covering_space.h>
+#include <p3dt/internal/Initial_lattice.h>
+#include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Tds_gluing.h>
+
+#include <CGAL/Default.h>
+#include <CGAL/Iterator_range.h>
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+#include <CGAL/Triangulation_cell_base_3.h>
+#include <CGAL/Triangulation_data_structure_3.h>
+#include <CGAL/Triangulation_vertex_base_3.h>
+#include <CGAL/iterator.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <iosfwd>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace p3dt {
+
+template <class Gt, class Tds_ = CGAL::Default>
+class Periodic_3_Delaunay_triangulation_3;
+
+namespace internal {
+template <class Tr>
+struct Triangulation_io;
+}
+
+/// The default data structure: CGAL's TDS over p3dt's vertex and cell bases.
+template <class Gt>
+using Default_periodic_3_tds = CGAL::Triangulation_data_structure_3<
+    CGAL::Triangulation_vertex_base_3<Gt, Periodic_3_triangulation_ds_vertex_base_3<>>,
+    CGAL::Triangulation_cell_base_3<Gt, Periodic_3_triangulation_ds_cell_base_3<>>>;
+
+/// The Delaunay triangulation of a finite point set in the 3D flat torus `R^3 / (c·Z^3)`, with
+/// domain `[a, a+c)^3`, computed by the algorithm of Caroli & Teillaud ("Computing 3D Periodic
+/// Triangulations", ESA 2009).
+///
+/// The triangulation is stored either in the 1-sheeted torus (each point once; the usual case
+/// as soon as the points are reasonably spread) or in the 27-sheeted covering space (3×3×3
+/// copies of each point) when the projection to the torus would not be a simplicial complex
+/// (few or badly spread points). `number_of_sheets()` says which. Degenerate inputs (grids,
+/// lattices, cospherical points) are resolved by a symbolic perturbation that depends only on
+/// the point set, so the triangulation does not depend on the insertion order.
+///
+/// Handles: an insertion may switch between the covering and the 1-sheeted torus; a switch
+/// invalidates every cell handle, and every vertex handle of a copy, but never the vertex
+/// handle of an original point (the one `insert()` returned). Without a switch, an insertion
+/// invalidates only the cells it destroys, as in CGAL.
+///
+/// Names and signatures follow CGAL's `Periodic_3_Delaunay_triangulation_3`, so code written
+/// for CGAL compiles after a change of namespace.
+template <class Gt, class Tds_>
+class Periodic_3_Delaunay_triangulation_3 {
+  using Self = Periodic_3_Delaunay_triangulation_3<Gt, Tds_>;
+
+public:
+  using Geom_traits = Gt;
+  using Triangulation_data_structure =
+      typename CGAL::Default::Get<Tds_, Default_periodic_3_tds<Gt>>::type;
+  using Tds = Triangulation_data_structure;
+
+  using FT = typename Gt::FT;
+  using Point = typename Gt::Point_3;
+  using Segment = typename Gt::Segment_3;
+  using Triangle = typename Gt::Triangle_3;
+  using Tetrahedron = typename Gt::Tetrahedron_3;
+  using Iso_cuboid = typename Gt::Iso_cuboid_3;
+  using Offset = Periodic_3_offset_3;
+  using Covering_sheets = std::array<int, 3>;
+
+  using Periodic_point = std::pair<Point, Offset>;
+  using Periodic_segment = std::array<Periodic_point, 2>;
+  using Periodic_triangle = std::array<Periodic_point, 3>;
+  using Periodic_tetrahedron = std::array<Periodic_point, 4>;
+
+  using Vertex = typename Tds::Vertex;
+  using Cell = typename Tds::Cell;
+  using Vertex_handle = typename Tds::Vertex_handle;
+  using Cell_handle = typename Tds::Cell_handle;
+  using Facet = typename Tds::Facet;
+  using Edge = typename Tds::Edge;
+  using size_type = typename Tds::size_type;
+  using difference_type = typename Tds::difference_type;
+
+  using Vertex_iterator = typename Tds::Vertex_iterator;
+  using Cell_iterator = typename Tds::Cell_iterator;
+  using Edge_iterator = typename Tds::Edge_iterator;
+  using Facet_iterator = typename Tds::Facet_iterator;
+
+  /// Where a query point lies (as CGAL's); EMPTY for an empty triangulation.
+  enum Locate_type { VERTEX = 0, EDGE, FACET, CELL, EMPTY };
+
+private:
+  // Predicates of the "unique" iterators: they skip the stored simplices that are not the
+  // canonical translate of their class (in the covering, 26 of each 27).
+  struct Not_original {
+    bool operator()(const Vertex_iterator& v) const { return v->copy_index() != 0; }
+  };
+  struct Not_canonical {
+    const Self* t = nullptr;
+    bool operator()(const Cell_iterator& c) const { return !t->is_canonical(c); }
+    bool operator()(const Edge_iterator& e) const { return !t->is_canonical(*e); }
+    bool operator()(const Facet_iterator& f) const { return !t->is_canonical(*f); }
+  };
+
+public:
+  /// Each vertex, cell, edge and facet of the triangulation of the torus once, with handles.
+  using Unique_vertex_iterator = CGAL::Filter_iterator<Vertex_iterator, Not_original>;
+  using Unique_cell_iterator = CGAL::Filter_iterator<Cell_iterator, Not_canonical>;
+  using Unique_edge_iterator = CGAL::Filter_iterator<Edge_iterator, Not_canonical>;
+  using Unique_facet_iterator = CGAL::Filter_iterator<Facet_iterator, Not_canonical>;
+
+  // ---- Creation -------------------------------------------------------------------------
+
+  /// An empty triangulation of the domain `domain` (a cube; throws std::invalid_argument
+  /// otherwise).
+  explicit Periodic_3_Delaunay_triangulation_3(const Iso_cuboid& domain = Iso_cuboid(0, 0, 0, 1, 1, 1),
+                                               const Geom_traits& gt = Geom_traits())
+      : gt_(gt) {
+    gt_.set_domain(domain);
+    init_tds();
+  }
+  explicit Periodic_3_Delaunay_triangulation_3(const Geom_traits& gt) : gt_(gt) { init_tds(); }
+
+  /// The triangulation of the points of [first, last) (see insert(first, last)).
+  template <class InputIterator>
+  Periodic_3_Delaunay_triangulation_3(InputIterator first, InputIterator last,
+                                      const Iso_cuboid& domain = Iso_cuboid(0, 0, 0, 1, 1, 1),
+                                      const Geom_traits& gt = Geom_traits())
+      : Periodic_3_Delaunay_triangulation_3(domain, gt) {
+    insert(first, last);
+  }
+
+  Periodic_3_Delaunay_triangulation_3(const Periodic_3_Delaunay_triangulation_3& other)
+      : gt_(other.gt_), tds_(other.tds_), covering_(other.covering_) {
+    relink_copies();
+  }
+  Periodic_3_Delaunay_triangulation_3& operator=(Periodic_3_Delaunay_triangulation_3 other) {
+    swap(other);
+    return *this;
+  }
+  /// Exchanges the two triangulations in O(1); handles stay valid and change owner.
+  void swap(Periodic_3_Delaunay_triangulation_3& other) {
+    std::swap(gt_, other.gt_);
+    tds_.swap(other.tds_);
+    std::swap(covering_, other.covering_);
+    std::swap(next_projection_test_, other.next_projection_test_);
+    forget_hints();
+    other.forget_hints();
+  }
+  /// Removes all points; the domain stays.
+  void clear() {
+    tds_.clear();
+    init_tds();
+    covering_.reset();
+    next_projection_test_ = 2;
+    forget_hints();
+  }
+
+  // ---- Access ---------------------------------------------------------------------------
+
+  const Geom_traits& geom_traits() const { return gt_; }
+  const Tds& tds() const { return tds_; }
+  /// The original domain `[a, a+c)^3` (its upper faces identified with its lower ones).
+  const Iso_cuboid& domain() const { return gt_.get_domain(); }
+  /// Sets the domain of an empty triangulation; throws std::logic_error if not empty.
+  void set_domain(const Iso_cuboid& d) {
+    if (number_of_vertices() != 0)
+      throw std::logic_error("p3dt: set_domain() needs an empty triangulation");
+    gt_.set_domain(d);
+  }
+
+  /// {3,3,3} in the 27-sheeted covering, {1,1,1} in the 1-sheeted torus.
+  Covering_sheets number_of_sheets() const { return covering_.sheets(); }
+  bool is_1_cover() const { return covering_.is_1_cover(); }
+  /// True if every later insertion is guaranteed to stay in 1 sheet (no edge is longer than
+  /// c/√6, the paper's Lemma 4).
+  bool is_1_cover_guaranteed() const {
+    return covering_.mode() == internal::Covering_mode::one_sheet_guaranteed;
+  }
+  /// The number of edges of the stored triangulation longer than c/√6, counted with
+  /// multiplicity over their incident cells (0 once the 1-sheet guarantee holds).
+  std::size_t number_of_too_long_edge_incidences() const { return covering_.long_edge_incidences(); }
+
+  size_type number_of_vertices() const { return tds_.number_of_vertices() / copies(); }
+  size_type number_of_cells() const { return tds_.number_of_cells() / copies(); }
+  size_type number_of_facets() const { return tds_.number_of_facets() / copies(); }
+  size_type number_of_edges() const { return tds_.number_of_edges() / copies(); }
+  size_type number_of_stored_vertices() const { return tds_.number_of_vertices(); }
+  size_type number_of_stored_cells() const { return tds_.number_of_cells(); }
+  size_type number_of_stored_facets() const { return tds_.number_of_facets(); }
+  size_type number_of_stored_edges() const { return tds_.number_of_edges(); }
+  /// 3 once a point is inserted, -1 when empty (as CGAL's TDS).
+  int dimension() const { return number_of_vertices() == 0 ? -1 : 3; }
+
+  // ---- Geometric access -----------------------------------------------------------------
+
+  /// The original of a vertex: itself for an original, the original point's vertex for a
+  /// periodic copy in the covering.
+  Vertex_handle original(Vertex_handle v) const {
+    const Vertex_handle o = v->original_link();
+    return o == Vertex_handle() ? v : o;
+  }
+  /// The lift of vertex i of cell c: c uses the copy v->point() + get_offset(c, i)∘c.
+  Offset get_offset(Cell_handle c, int i) const { return covering_.lift(c, i); }
+  /// (point, offset of the copy): the offset is zero for an original vertex.
+  Periodic_point periodic_point(Vertex_handle v) const {
+    return Periodic_point(v->point(), covering_.copy_shift_of(v->copy_index()));
+  }
+  Periodic_point periodic_point(Cell_handle c, int i) const {
+    return Periodic_point(c->vertex(i)->point(), get_offset(c, i));
+  }
+  Periodic_segment periodic_segment(Cell_handle c, int i, int j) const {
+    return {{periodic_point(c, i), periodic_point(c, j)}};
+  }
+  Periodic_segment periodic_segment(const Edge& e) const {
+    return periodic_segment(e.first, e.second, e.third);
+  }
+  Periodic_triangle periodic_triangle(Cell_handle c, int i) const {
+    return {{periodic_point(c, (i + 1) & 3), periodic_point(c, (i + 2) & 3),
+             periodic_point(c, (i + 3) & 3)}};
+  }
+  Periodic_triangle periodic_triangle(const Facet& f) const {
+    return periodic_triangle(f.first, f.second);
+  }
+  Periodic_tetrahedron periodic_tetrahedron(Cell_handle c) const {
+    return {{periodic_point(c, 0), periodic_point(c, 1), periodic_point(c, 2), periodic_point(c, 3)}};
+  }
+  /// The point p + o∘c. A construction: rounded with an inexact kernel.
+  Point construct_point(const Point& p, const Offset& o) const { return gt_.construct_point(p, o); }
+  Point point(const Periodic_point& pp) const { return construct_point(pp.first, pp.second); }
+  Point point(Cell_handle c, int i) const { return point(periodic_point(c, i)); }
+  Segment segment(const Periodic_segment& s) const { return Segment(point(s[0]), point(s[1])); }
+  Triangle triangle(const Periodic_triangle& t) const {
+    return Triangle(point(t[0]), point(t[1]), point(t[2]));
+  }
+  Tetrahedron tetrahedron(const Periodic_tetrahedron& t) const {
+    return Tetrahedron(point(t[0]), point(t[1]), point(t[2]), point(t[3]));
+  }
+
+  /// The representative of p in the domain, computed exactly when p is already in the closed
+  /// domain (a coordinate on an upper face becomes the lower one). Otherwise p is translated by
+  /// a multiple of the edge length — rounded in floating point, so a point far outside may land
+  /// a rounding error away from its exact image. Throws std::invalid_argument for a NaN or an
+  /// infinite coordinate. For simulation codes whose particles drift out of the box.
+  Point canonicalize_point(const Point& p) const;
+
+  // ---- Queries --------------------------------------------------------------------------
+
+  /// Locates p (which must lie in the closed domain; throws std::invalid_argument otherwise).
+  /// Returns a cell c and `lo` such that the lifted point p + lo∘c lies in the lifted
+  /// tetrahedron periodic_tetrahedron(c), with the location type (VERTEX: li is the vertex;
+  /// EDGE: li, lj are its vertices; FACET: li is the facet; CELL; EMPTY for no point).
+  /// Thread-safe: writes nothing.
+  Cell_handle locate(const Point& p, Offset& lo, Locate_type& lt, int& li, int& lj,
+                     Cell_handle start = Cell_handle()) const;
+  Cell_handle locate(const Point& p, Locate_type& lt, int& li, int& lj,
+                     Cell_handle start = Cell_handle()) const {
+    Offset lo;
+    return locate(p, lo, lt, li, lj, start);
+  }
+  Cell_handle locate(const Point& p, Cell_handle start = Cell_handle()) const {
+    Locate_type lt;
+    int li, lj;
+    return locate(p, lt, li, lj, start);
+  }
+
+  /// The (original) vertex nearest to p in the torus metric; null if empty. Thread-safe.
+  Vertex_handle nearest_vertex(const Point& p, Cell_handle start = Cell_handle()) const;
+
+  /// Theorem 2 of the paper: true iff the projection of the stored triangulation to the
+  /// 1-sheeted torus is a simplicial complex (always true once in 1 sheet).
+  bool is_triangulation_in_1_sheet() const {
+    return number_of_vertices() != 0 && covering_.projection_is_simplicial_complex(*this);
+  }
+
+  // ---- Insertion ------------------------------------------------------------------------
+
+  /// Inserts p and returns its vertex; a point equal to an existing one (as a point of the
+  /// torus) returns the existing vertex. A coordinate on an upper face of the domain is taken
+  /// as the lower one. Throws std::invalid_argument, leaving the triangulation unchanged, if
+  /// p has a NaN or infinite coordinate or lies outside the closed domain.
+  Vertex_handle insert(const Point& p, Cell_handle hint = Cell_handle()) {
+    const Point q = checked_point(p, std::size_t(-1));
+    const Vertex_handle v = insert_checked(q, hint);
+    if (!is_1_cover() && number_of_vertices() >= next_projection_test_) {
+      // Amortised O(1): try the simplicial-complex test each time the point count doubles.
+      next_projection_test_ = 2 * number_of_vertices();
+      covering_.try_convert_to_1_sheet(*this);
+    }
+    return v;
+  }
+
+  /// Inserts the points of [first, last) after sorting them along a space-filling curve
+  /// (CGAL's spatial_sort, a biased randomised insertion order); returns the number of new
+  /// vertices. All points are checked first: if any is invalid, std::invalid_argument names it
+  /// and nothing is inserted. If the result is still in the covering, its projection is tried
+  /// (Theorem 2): the result is 1-sheeted whenever that projection is a simplicial complex.
+  /// The value type is Point, or std::pair<Point, Info> with a vertex base that has `info()`.
+  template <class InputIterator>
+  std::ptrdiff_t insert(InputIterator first, InputIterator last, bool is_large_point_set = false);
+
+  /// Converts to the 1-sheeted torus if the projection is a simplicial complex; returns
+  /// whether the triangulation is now 1-sheeted. Invalidates cell handles on conversion.
+  bool convert_to_1_sheeted_covering() {
+    if (is_1_cover()) return true;
+    if (number_of_vertices() == 0) return false;
+    return covering_.try_convert_to_1_sheet(*this);
+  }
+
+  // ---- Iteration ------------------------------------------------------------------------
+  // The stored simplices (27 translates of each in the covering) and the unique ones (each
+  // simplex of the torus once). All come with handles; get_offset() places them.
+
+  Vertex_iterator vertices_begin() const { return tds_.vertices_begin(); }
+  Vertex_iterator vertices_end() const { return tds_.vertices_end(); }
+  Cell_iterator cells_begin() const { return tds_.cells_begin(); }
+  Cell_iterator cells_end() const { return tds_.cells_end(); }
+  Edge_iterator edges_begin() const { return tds_.edges_begin(); }
+  Edge_iterator edges_end() const { return tds_.edges_end(); }
+  Facet_iterator facets_begin() const { return tds_.facets_begin(); }
+  Facet_iterator facets_end() const { return tds_.facets_end(); }
+
+  Unique_vertex_iterator unique_vertices_begin() const {
+    return CGAL::filter_iterator(vertices_end(), Not_original(), vertices_begin());
+  }
+  Unique_vertex_iterator unique_vertices_end() const {
+    return CGAL::filter_iterator(vertices_end(), Not_original());
+  }
+  Unique_cell_iterator unique_cells_begin() const {
+    return CGAL::filter_iterator(cells_end(), Not_canonical{this}, cells_begin());
+  }
+  Unique_cell_iterator unique_cells_end() const {
+    return CGAL::filter_iterator(cells_end(), Not_canonical{this});
+  }
+  Unique_edge_iterator unique_edges_begin() const {
+    return CGAL::filter_iterator(edges_end(), Not_canonical{this}, edges_begin());
+  }
+  Unique_edge_iterator unique_edges_end() const {
+    return CGAL::filter_iterator(edges_end(), Not_canonical{this});
+  }
+  Unique_facet_iterator unique_facets_begin() const {
+    return CGAL::filter_iterator(facets_end(), Not_canonical{this}, facets_begin());
+  }
+  Unique_facet_iterator unique_facets_end() const {
+    return CGAL::filter_iterator(facets_end(), Not_canonical{this});
+  }
+
+  CGAL::Iterator_range<Vertex_iterator> vertex_handles() const { return {vertices_begin(), vertices_end()}; }
+  CGAL::Iterator_range<Cell_iterator> cell_handles() const { return {cells_begin(), cells_end()}; }
+  CGAL::Iterator_range<Edge_iterator> edges() const { return {edges_begin(), edges_end()}; }
+  CGAL::Iterator_range<Facet_iterator> facets() const { return {facets_begin(), facets_end()}; }
+  CGAL::Iterator_range<Unique_vertex_iterator> unique_vertex_handles() const {
+    return {unique_vertices_begin(), unique_vertices_end()};
+  }
+  CGAL::Iterator_range<Unique_cell_iterator> unique_cell_handles() const {
+    return {unique_cells_begin(), unique_cells_end()};
+  }
+  CGAL::Iterator_range<Unique_edge_iterator> unique_edges() const {
+    return {unique_edges_begin(), unique_edges_end()};
+  }
+  CGAL::Iterator_range<Unique_facet_iterator> unique_facets() const {
+    return {unique_facets_begin(), unique_facets_end()};
+  }
+
+  /// True for the one stored translate of each simplex of the torus that the unique
+  /// iterators report (every stored simplex in 1 sheet).
+  bool is_canonical(Cell_handle c) const {
+    if (copies() == 1) return true;
+    const std::array<Offset, 4> k = {get_offset(c, 0), get_offset(c, 1), get_offset(c, 2), get_offset(c, 3)};
+    return internal::is_canonical_lift_set(k.begin(), k.end(), number_of_sheets());
+  }
+  bool is_canonical(const Edge& e) const {
+    if (copies() == 1) return true;
+    const std::array<Offset, 2> k = {get_offset(e.first, e.second), get_offset(e.first, e.third)};
+    return internal::is_canonical_lift_set(k.begin(), k.end(), number_of_sheets());
+  }
+  bool is_canonical(const Facet& f) const {
+    if (copies() == 1) return true;
+    std::array<Offset, 3> k;
+    for (int j = 1; j < 4; ++j) k[j - 1] = get_offset(f.first, (f.second + j) & 3);
+    return internal::is_canonical_lift_set(k.begin(), k.end(), number_of_sheets());
+  }
+
+  // ---- Checking -------------------------------------------------------------------------
+
+  /// Full check, exact: the data structure, positive orientation of every cell, consistent
+  /// offsets across every facet, the (perturbed) empty-sphere property across every facet, the
+  /// covering's bookkeeping, and in 1 sheet the simplicial-complex property.
+  bool is_valid(bool verbose = false) const;
+
+private:
+  friend class internal::Covering_space<Self>;
+  friend struct internal::Triangulation_io<Self>;
+
+  size_type copies() const { return size_type(covering_.copies()); }
+  void init_tds() { tds_.set_dimension(3); }
+  void forget_hints() { last_copies_.fill(Vertex_handle()); }
+  void relink_copies();
+
+  Point checked_point(const Point& p, std::size_t index_in_range) const;
+  Vertex_handle insert_checked(const Point& q, Cell_handle hint);
+  Vertex_handle insert_first(const Point& q);
+  Vertex_handle insert_in_covering(const Point& q, Cell_handle hint);
+  Vertex_handle insert_copy(const Point& q, int copy, Vertex_handle original, Cell_handle start);
+
+  // The walk and the Bowyer–Watson steps, in the frame of a cell's stored offsets.
+  Offset frame_shift(Cell_handle c, int i, Cell_handle n) const;
+  Cell_handle walk(const Point& q, Offset& kq, Cell_handle start, Locate_type& lt, int& li,
+                   int& lj) const;
+  bool in_conflict(Cell_handle c, const Point& q, const Offset& kq) const;
+  bool find_conflicts(Cell_handle c, const Point& q, const Offset& kq, bool check);
+  void clear_conflict_marks();
+  Vertex_handle fill_hole(const Point& q, int copy, Vertex_handle original);
+  Cell_handle start_cell(Cell_handle hint) const;
+
+  Geom_traits gt_;
+  Tds tds_;
+  internal::Covering_space<Self> covering_;
+  size_type next_projection_test_ = 2;
+  std::array<Vertex_handle, 27> last_copies_{}; // hints: the copies of the last point
+
+  // Buffers reused by every insertion (no allocation per conflict search once warm).
+  struct Boundary_facet {
+    Cell_handle cell;
+    int index;
+  };
+  std::vector<Cell_handle> conflicts_;
+  std::vector<Offset> conflict_lift_; // the query's lift in each conflict cell's frame
+  std::vector<Cell_handle> boundary_cells_;
+  std::vector<Offset> boundary_lift_;
+  std::vector<Boundary_facet> boundary_;
+  std::vector<Cell_handle> new_cells_;
+  std::vector<Vertex_handle> marked_vertices_;
+  std::vector<Offset> vertex_lift_;
+};
+
+/// Writes the domain, the covering state, the points and the cells with their offsets.
+template <class Gt, class Tds>
+std::ostream& operator<<(std::ostream& os, const Periodic_3_Delaunay_triangulation_3<Gt, Tds>& t);
+/// Reads what operator<< wrote, replacing t. Throws std::runtime_error on malformed or
+/// inconsistent input and leaves t unchanged then.
+template <class Gt, class Tds>
+std::istream& operator>>(std::istream& is, Periodic_3_Delaunay_triangulation_3<Gt, Tds>& t);
+
+} // namespace p3dt
+
+#include <p3dt/internal/Periodic_3_Delaunay_triangulation_3_impl.h>
+#include <p3dt/internal/Triangulation_io.h>
+
+#endif // P3DT_PERIODIC_3_DELAUNAY_TRIANGULATION_3_H

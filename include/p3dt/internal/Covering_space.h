@@ -1,0 +1,274 @@
+// p3dt — periodic Delaunay triangulations of the 3D flat torus.
+// SPDX-License-Identifier: MIT
+//
+// The covering-space policy: "27 sheets or 1". It owns the number of sheets, the long-edge
+// bookkeeping of Caroli & Teillaud's Algorithm 1, the simplicial-complex test of their
+// Theorem 2 and the two conversions. Insertion talks to it through cell_created(),
+// cell_deleted(), after_insertion() and checks_insertions(); it never asks which phase it is in.
+//
+// Modes:
+//  * covering            — the 27-sheeted covering (3×3×3 copies of every point); always a
+//                          triangulation (the paper's Lemma 3);
+//  * one_sheet_checked   — 1 sheet, reached by the simplicial-complex test while long edges
+//                          remain: each insertion is checked first and, if it would break the
+//                          simplicial complex, the triangulation goes back to the covering;
+//  * one_sheet_guaranteed — 1 sheet with no long edge (Lemma 4): every later insertion is safe.
+#ifndef P3DT_INTERNAL_COVERING_SPACE_H
+#define P3DT_INTERNAL_COVERING_SPACE_H
+
+#include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Tds_gluing.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <tuple>
+#include <vector>
+
+namespace p3dt {
+namespace internal {
+
+enum class Covering_mode : unsigned char { covering, one_sheet_checked, one_sheet_guaranteed };
+
+/// `Tr` is the triangulation; it grants access to its data structure and predicates.
+template <class Tr>
+class Covering_space {
+public:
+  using Tds = typename Tr::Triangulation_data_structure;
+  using Vertex_handle = typename Tds::Vertex_handle;
+  using Cell_handle = typename Tds::Cell_handle;
+
+  Covering_space() { reset(); }
+
+  /// Back to the state of an empty triangulation: the first point starts the covering.
+  void reset() {
+    set_sheets({3, 3, 3});
+    mode_ = Covering_mode::covering;
+    long_edges_ = 0;
+  }
+
+  Covering_mode mode() const { return mode_; }
+  const Sheets& sheets() const { return sheets_; }
+  int copies() const { return copies_; }
+  bool is_1_cover() const { return mode_ != Covering_mode::covering; }
+  bool checks_insertions() const { return mode_ == Covering_mode::one_sheet_checked; }
+  /// Sum over the stored cells of their number of long edges (zero iff no long edge is left).
+  std::size_t long_edge_incidences() const { return long_edges_; }
+
+  /// The lift of the vertex `v` as used by cell `c` at index `i`.
+  Offset lift(Cell_handle c, int i) const {
+    const Offset o = c->offset(i);
+    if (copies_ == 1) return o;
+    return internal::lift(zeta_[c->vertex(i)->copy_index()], o, sheets_);
+  }
+  const Offset& copy_shift_of(int copy) const { return zeta_[copy]; }
+
+  void cell_created(const Tr& tr, Cell_handle c) {
+    if (mode_ == Covering_mode::one_sheet_guaranteed) return;
+    const int n = count_long_edges(tr, c);
+    c->set_long_edge_count(n);
+    long_edges_ += std::size_t(n);
+  }
+  void cell_deleted(Cell_handle c) {
+    if (mode_ == Covering_mode::one_sheet_guaranteed) return;
+    long_edges_ -= std::size_t(c->long_edge_count());
+  }
+
+  /// The paper's switch, after each complete insertion of a point: once no long edge is left,
+  /// the covering converts to the 1-sheeted torus (Lemma 4 guarantees every later insertion),
+  /// and a checked 1-sheet triangulation becomes guaranteed. Returns true if the cells changed.
+  bool after_insertion(Tr& tr) {
+    if (long_edges_ != 0) return false;
+    if (mode_ == Covering_mode::one_sheet_checked) {
+      mode_ = Covering_mode::one_sheet_guaranteed;
+      return false;
+    }
+    if (mode_ == Covering_mode::covering) {
+      convert_to_1_sheet(tr);
+      return true;
+    }
+    return false;
+  }
+
+  /// Theorem 2 on the projection of the stored triangulation to the 1-sheeted torus: no cell
+  /// uses a vertex twice (no 1-cycle) and no two edges join the same two vertices with different
+  /// relative offsets (no 2-cycle). O(E log E), no map.
+  bool projection_is_simplicial_complex(const Tr& tr) const {
+    struct Edge_key {
+      std::uintptr_t u, w;
+      Offset d;
+      bool operator<(const Edge_key& e) const { return std::tie(u, w, d) < std::tie(e.u, e.w, e.d); }
+    };
+    std::vector<Edge_key> edges;
+    edges.reserve(6 * (tr.tds().number_of_cells() / std::size_t(copies_)));
+    for (auto c = tr.tds().cells_begin(); c != tr.tds().cells_end(); ++c) {
+      std::array<Offset, 4> k;
+      for (int i = 0; i < 4; ++i) k[i] = lift(c, i);
+      if (!is_canonical_lift_set(k.begin(), k.end(), sheets_)) continue;
+      std::array<std::uintptr_t, 4> v;
+      for (int i = 0; i < 4; ++i) v[i] = reinterpret_cast<std::uintptr_t>(&*tr.original(c->vertex(i)));
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+          if (v[i] == v[j]) return false;
+          if (v[i] < v[j])
+            edges.push_back({v[i], v[j], k[j] - k[i]});
+          else
+            edges.push_back({v[j], v[i], k[i] - k[j]});
+        }
+    }
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t e = 1; e < edges.size(); ++e)
+      if (edges[e].u == edges[e - 1].u && edges[e].w == edges[e - 1].w &&
+          edges[e].d != edges[e - 1].d)
+        return false;
+    return true;
+  }
+
+  /// Converts a covering whose projection is a simplicial complex to the 1-sheeted torus.
+  /// Returns false (and changes nothing) if it is not. Invalidates all cell handles and the
+  /// handles of the copies; the originals' vertex handles stay valid.
+  bool try_convert_to_1_sheet(Tr& tr) {
+    if (mode_ != Covering_mode::covering || !projection_is_simplicial_complex(tr)) return false;
+    convert_to_1_sheet(tr);
+    return true;
+  }
+
+  /// Keeps one canonical translate of each cell and the original of each vertex, then reglues.
+  void convert_to_1_sheet(Tr& tr) {
+    Tds& tds = tr.tds_;
+    std::vector<Cell_handle> keep, drop;
+    std::vector<std::array<Offset, 4>> lifts;
+    keep.reserve(tds.number_of_cells() / std::size_t(copies_) + 1);
+    for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c) {
+      std::array<Offset, 4> k;
+      for (int i = 0; i < 4; ++i) k[i] = lift(c, i);
+      if (is_canonical_lift_set(k.begin(), k.end(), sheets_)) {
+        keep.push_back(c);
+        lifts.push_back(k);
+      } else {
+        drop.push_back(c);
+      }
+    }
+    for (std::size_t n = 0; n < keep.size(); ++n) {
+      const Cell_handle c = keep[n];
+      c->set_vertices(tr.original(c->vertex(0)), tr.original(c->vertex(1)),
+                      tr.original(c->vertex(2)), tr.original(c->vertex(3)));
+      c->set_neighbors();
+      c->set_offsets(lifts[n]); // with one sheet, the cell offset is the lift
+    }
+    for (const Cell_handle& c : drop) tds.delete_cell(c);
+    std::vector<Vertex_handle> copies;
+    for (auto v = tds.vertices_begin(); v != tds.vertices_end(); ++v)
+      if (v->copy_index() != 0) copies.push_back(v);
+    for (const Vertex_handle& v : copies) tds.delete_vertex(v);
+
+    const bool long_edges_left = long_edges_ != 0;
+    set_sheets({1, 1, 1});
+    mode_ = long_edges_left ? Covering_mode::one_sheet_checked : Covering_mode::one_sheet_guaranteed;
+    glue_cells_along_facets(keep);
+    set_vertex_cells(keep);
+    recount_long_edges(tr);
+    tr.forget_hints();
+  }
+
+  /// Lifts the 1-sheeted torus back to the 27-sheeted covering: every vertex gets its 26
+  /// copies and every cell its 27 translates. Invalidates all cell handles; vertex handles of
+  /// the originals stay valid.
+  void convert_to_covering(Tr& tr) {
+    Tds& tds = tr.tds_;
+    const Sheets h = {3, 3, 3};
+    const int n_copies = number_of_copies(h);
+    std::vector<Vertex_handle> vertex;
+    vertex.reserve(tds.number_of_vertices() * std::size_t(n_copies));
+    std::vector<Vertex_handle> originals;
+    for (auto v = tds.vertices_begin(); v != tds.vertices_end(); ++v) originals.push_back(v);
+    for (std::size_t n = 0; n < originals.size(); ++n) {
+      const Vertex_handle v = originals[n];
+      v->scratch() = std::int32_t(n);
+      vertex.push_back(v);
+      for (int copy = 1; copy < n_copies; ++copy) {
+        const Vertex_handle w = tds.create_vertex();
+        w->set_point(v->point());
+        w->set_copy_index(copy);
+        w->set_original_link(v);
+        vertex.push_back(w);
+      }
+    }
+    std::vector<Cell_handle> old_cells, new_cells;
+    for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c) old_cells.push_back(c);
+    new_cells.reserve(old_cells.size() * std::size_t(n_copies));
+    for (const Cell_handle& c : old_cells) {
+      for (int t = 0; t < n_copies; ++t) {
+        const Offset shift = internal::copy_shift(t, h);
+        std::array<Vertex_handle, 4> v;
+        std::array<Offset, 4> o;
+        for (int i = 0; i < 4; ++i) {
+          Offset zeta;
+          split(c->offset(i) + shift, h, zeta, o[i]);
+          v[i] = vertex[std::size_t(c->vertex(i)->scratch()) * std::size_t(n_copies) +
+                        std::size_t(copy_index(zeta, h))];
+        }
+        const Cell_handle nc = tds.create_cell(v[0], v[1], v[2], v[3]);
+        nc->set_offsets(o);
+        new_cells.push_back(nc);
+      }
+    }
+    for (const Cell_handle& c : old_cells) tds.delete_cell(c);
+    for (const Vertex_handle& v : originals) v->scratch() = -1;
+    set_sheets(h);
+    mode_ = Covering_mode::covering;
+    glue_cells_along_facets(new_cells);
+    set_vertex_cells(new_cells);
+    recount_long_edges(tr);
+    tr.forget_hints();
+  }
+
+  /// Restores the mode after the cells were rebuilt wholesale (stream input).
+  void set_state(Covering_mode m, const Sheets& h) {
+    set_sheets(h);
+    mode_ = m;
+  }
+
+  void recount_long_edges(const Tr& tr) {
+    long_edges_ = 0;
+    for (auto c = tr.tds().cells_begin(); c != tr.tds().cells_end(); ++c) {
+      if (mode_ == Covering_mode::one_sheet_guaranteed) {
+        c->set_long_edge_count(0);
+      } else {
+        const int n = count_long_edges(tr, c);
+        c->set_long_edge_count(n);
+        long_edges_ += std::size_t(n);
+      }
+    }
+  }
+
+  int count_long_edges(const Tr& tr, Cell_handle c) const {
+    const auto& pred = tr.geom_traits().lifted_predicates();
+    std::array<Offset, 4> k;
+    for (int i = 0; i < 4; ++i) k[i] = lift(c, i);
+    int n = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        n += pred.is_long_edge(c->vertex(i)->point(), k[i], c->vertex(j)->point(), k[j]) ? 1 : 0;
+    return n;
+  }
+
+private:
+  void set_sheets(const Sheets& h) {
+    sheets_ = h;
+    copies_ = number_of_copies(h);
+    zeta_.resize(std::size_t(copies_));
+    for (int i = 0; i < copies_; ++i) zeta_[std::size_t(i)] = internal::copy_shift(i, h);
+  }
+
+  Sheets sheets_;
+  int copies_ = 27;
+  std::vector<Offset> zeta_; // copy index -> copy shift
+  Covering_mode mode_ = Covering_mode::covering;
+  std::size_t long_edges_ = 0;
+};
+
+} // namespace internal
+} // namespace p3dt
+
+#endif // P3DT_INTERNAL_COVERING_SPACE_H

@@ -1,0 +1,218 @@
+// p3dt — periodic Delaunay triangulations of the 3D flat torus.
+// SPDX-License-Identifier: MIT
+//
+// Exact predicates on lifted points (p, k), standing for p + k∘c with p in the domain, k an
+// integer vector and c the domain's edge lengths. One generic adaptor lifts a kernel predicate
+// to such arguments, in layers:
+//  1. all four (or five) lifts equal: the predicates are invariant under translation, so the
+//     kernel's own predicate on the untranslated points decides — for EPICK that is its
+//     semi-static filter, then intervals, then exact arithmetic (the common case: interior cells
+//     of the 1-sheeted torus);
+//  2. otherwise interval arithmetic on p + k∘c, each translated coordinate enclosed in an
+//     interval (no rounded translate is ever used as if it were exact);
+//  3. otherwise exact rationals: p + k∘c computed exactly.
+// The lifts are first translated so that the first one is zero: the predicates do not change
+// and the intervals stay tight. There is no epsilon anywhere; ties of the in-sphere test are
+// broken by the symbolic perturbation of side_of_oriented_sphere_perturbed().
+#ifndef P3DT_INTERNAL_LIFTED_PREDICATES_H
+#define P3DT_INTERNAL_LIFTED_PREDICATES_H
+
+#include <p3dt/internal/Offset_arithmetic.h>
+
+#include <CGAL/Exact_rational.h>
+#include <CGAL/FPU.h>
+#include <CGAL/Interval_nt.h>
+#include <CGAL/NT_converter.h>
+#include <CGAL/Uncertain.h>
+#include <CGAL/enum.h>
+#include <CGAL/predicates/kernel_ftC3.h>
+
+#include <algorithm>
+#include <array>
+
+namespace p3dt {
+namespace internal {
+
+template <class K>
+class Lifted_predicates {
+public:
+  using Kernel = K;
+  using FT = typename K::FT;
+  using Point = typename K::Point_3;
+  using Interval = CGAL::Interval_nt<false>;
+  using Exact = CGAL::Exact_rational;
+
+  Lifted_predicates() { set_edge_lengths({FT(1), FT(1), FT(1)}); }
+  explicit Lifted_predicates(const std::array<FT, 3>& c) { set_edge_lengths(c); }
+
+  /// The domain's edge lengths (the translation unit of a lift along each axis).
+  void set_edge_lengths(const std::array<FT, 3>& c) {
+    c_ = c;
+    for (int a = 0; a < 3; ++a) {
+      ci_[a] = Interval(CGAL::to_interval(c[a]));
+      ce_[a] = CGAL::NT_converter<FT, Exact>()(c[a]);
+    }
+    const int m = (c[0] <= c[1] && c[0] <= c[2]) ? 0 : (c[1] <= c[2] ? 1 : 2);
+    cmin_i_ = ci_[m];
+    cmin_e_ = ce_[m];
+  }
+  const std::array<FT, 3>& edge_lengths() const { return c_; }
+
+  /// Orientation of the lifted tetrahedron (p0,k0)…(p3,k3).
+  CGAL::Orientation orientation(const Point& p0, const Offset& k0, const Point& p1, const Offset& k1,
+                                const Point& p2, const Offset& k2, const Point& p3,
+                                const Offset& k3) const {
+    if (k0 == k1 && k0 == k2 && k0 == k3) return K().orientation_3_object()(p0, p1, p2, p3);
+    const std::array<const Point*, 4> p = {&p0, &p1, &p2, &p3};
+    const std::array<Offset, 4> k = {Offset(), k1 - k0, k2 - k0, k3 - k0};
+    return evaluate(p, k, [](const auto& x) {
+      return CGAL::orientationC3(x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0],
+                                 x[2][1], x[2][2], x[3][0], x[3][1], x[3][2]);
+    });
+  }
+
+  /// Side of (q,kq) with respect to the sphere through the lifted points, which must be
+  /// positively oriented; no perturbation (ON_ORIENTED_BOUNDARY when cospherical).
+  CGAL::Oriented_side side_of_oriented_sphere(const Point& p0, const Offset& k0, const Point& p1,
+                                              const Offset& k1, const Point& p2, const Offset& k2,
+                                              const Point& p3, const Offset& k3, const Point& q,
+                                              const Offset& kq) const {
+    if (k0 == k1 && k0 == k2 && k0 == k3 && k0 == kq)
+      return K().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
+    const std::array<const Point*, 5> p = {&p0, &p1, &p2, &p3, &q};
+    const std::array<Offset, 5> k = {Offset(), k1 - k0, k2 - k0, k3 - k0, kq - k0};
+    return evaluate(p, k, [](const auto& x) {
+      return CGAL::side_of_oriented_sphereC3(x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2],
+                                             x[2][0], x[2][1], x[2][2], x[3][0], x[3][1], x[3][2],
+                                             x[4][0], x[4][1], x[4][2]);
+    });
+  }
+
+  /// The global order of the symbolic perturbation: lexicographic on the exact lifted
+  /// coordinates p + k∘c. Because every p lies in the half-open domain [a, a+c), comparing
+  /// a coordinate of two lifts amounts to comparing k first and then p — exact, and
+  /// invariant under lattice translations, so all periodic copies of a configuration are
+  /// resolved alike and the result does not depend on the insertion order.
+  static bool less_lifted(const Point& p, const Offset& kp, const Point& q, const Offset& kq) {
+    for (int a = 0; a < 3; ++a) {
+      if (kp[a] != kq[a]) return kp[a] < kq[a];
+      if (p[a] != q[a]) return p[a] < q[a];
+    }
+    return false;
+  }
+
+  /// In-sphere test made total by the perturbation of Devillers & Teillaud (2003, 2011) on the
+  /// order less_lifted(): never returns ON_ORIENTED_BOUNDARY. The points of the cell are
+  /// perturbed in decreasing order; the first perturbation whose coefficient (an orientation)
+  /// does not vanish decides. p0..p3 must be positively oriented.
+  CGAL::Oriented_side side_of_oriented_sphere_perturbed(
+      const Point& p0, const Offset& k0, const Point& p1, const Offset& k1, const Point& p2,
+      const Offset& k2, const Point& p3, const Offset& k3, const Point& q, const Offset& kq) const {
+    const CGAL::Oriented_side s = side_of_oriented_sphere(p0, k0, p1, k1, p2, k2, p3, k3, q, kq);
+    if (s != CGAL::ON_ORIENTED_BOUNDARY) return s;
+
+    const std::array<const Point*, 5> p = {&p0, &p1, &p2, &p3, &q};
+    const std::array<const Offset*, 5> k = {&k0, &k1, &k2, &k3, &kq};
+    std::array<int, 5> rank = {0, 1, 2, 3, 4};
+    std::sort(rank.begin(), rank.end(),
+              [&](int i, int j) { return less_lifted(*p[i], *k[i], *p[j], *k[j]); });
+    // The two largest points suffice (the coefficient of the second one is an orientation of
+    // four points that cannot all vanish when p0..p3 are not coplanar).
+    for (int r = 4; r > 2; --r) {
+      const int i = rank[r];
+      if (i == 4) return CGAL::ON_NEGATIVE_SIDE;
+      std::array<const Point*, 4> t = {p[0], p[1], p[2], p[3]};
+      std::array<const Offset*, 4> tk = {k[0], k[1], k[2], k[3]};
+      t[i] = &q;
+      tk[i] = &kq;
+      const CGAL::Orientation o =
+          orientation(*t[0], *tk[0], *t[1], *tk[1], *t[2], *tk[2], *t[3], *tk[3]);
+      if (o != CGAL::COPLANAR) return CGAL::Oriented_side(o);
+    }
+    return CGAL::ON_NEGATIVE_SIDE; // unreachable for a non-degenerate cell
+  }
+
+  /// Compares the distances from (q,kq) to (p,kp) and to (r,kr).
+  CGAL::Comparison_result compare_distance(const Point& q, const Offset& kq, const Point& p,
+                                           const Offset& kp, const Point& r,
+                                           const Offset& kr) const {
+    if (kq == kp && kq == kr) return K().compare_distance_3_object()(q, p, r);
+    const std::array<const Point*, 3> pts = {&q, &p, &r};
+    const std::array<Offset, 3> k = {Offset(), kp - kq, kr - kq};
+    return evaluate(pts, k, [](const auto& x) {
+      return CGAL::cmp_dist_to_pointC3(x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2],
+                                       x[2][0], x[2][1], x[2][2]);
+    });
+  }
+
+  /// The paper's long edge: |(q,kq) − (p,kp)| ≥ c_min/√6, decided exactly as 6·|d|² ≥ c_min²
+  /// (an edge of length exactly c_min/√6 is not "shorter than" the threshold, so it is long).
+  bool is_long_edge(const Point& p, const Offset& kp, const Point& q, const Offset& kq) const {
+    const std::array<const Point*, 2> pts = {&p, &q};
+    const std::array<Offset, 2> k = {Offset(), kq - kp};
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const auto x = lifted<Interval>(pts, k, ci_);
+      const CGAL::Uncertain<bool> r = squared_length_times_six(x) >= cmin_i_ * cmin_i_;
+      if (CGAL::is_certain(r)) return CGAL::get_certain(r);
+    }
+    const auto x = lifted<Exact>(pts, k, ce_);
+    return squared_length_times_six(x) >= cmin_e_ * cmin_e_;
+  }
+
+private:
+  template <class NT, std::size_t N>
+  static std::array<std::array<NT, 3>, N> lifted(const std::array<const Point*, N>& p,
+                                                 const std::array<Offset, N>& k,
+                                                 const std::array<NT, 3>& c) {
+    std::array<std::array<NT, 3>, N> x;
+    for (std::size_t i = 0; i < N; ++i)
+      for (int a = 0; a < 3; ++a) {
+        NT t = to<NT>((*p[i])[a]);
+        if (k[i][a] != 0) t += NT(k[i][a]) * c[a];
+        x[i][a] = t;
+      }
+    return x;
+  }
+
+  template <class NT>
+  static NT to(const FT& v) {
+    if constexpr (std::is_same_v<NT, Interval>)
+      return Interval(CGAL::to_interval(v));
+    else
+      return CGAL::NT_converter<FT, Exact>()(v);
+  }
+
+  template <class NT>
+  static NT squared_length_times_six(const std::array<std::array<NT, 3>, 2>& x) {
+    NT s(0);
+    for (int a = 0; a < 3; ++a) {
+      const NT d = x[1][a] - x[0][a];
+      s += d * d;
+    }
+    return NT(6) * s;
+  }
+
+  // Interval stage, then exact stage; the rounding mode is restored before exact arithmetic.
+  template <std::size_t N, class Eval>
+  auto evaluate(const std::array<const Point*, N>& p, const std::array<Offset, N>& k,
+                Eval eval) const {
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const auto r = eval(lifted<Interval>(p, k, ci_));
+      if (CGAL::is_certain(r)) return CGAL::get_certain(r);
+    }
+    return eval(lifted<Exact>(p, k, ce_));
+  }
+
+  std::array<FT, 3> c_;
+  std::array<Interval, 3> ci_;
+  std::array<Exact, 3> ce_;
+  Interval cmin_i_;
+  Exact cmin_e_;
+};
+
+} // namespace internal
+} // namespace p3dt
+
+#endif // P3DT_INTERNAL_LIFTED_PREDICATES_H

@@ -1,0 +1,595 @@
+// p3dt — periodic Delaunay triangulations of the 3D flat torus.
+// SPDX-License-Identifier: MIT
+//
+// Long members of Periodic_3_Delaunay_triangulation_3: input checking, insertion (the walk,
+// the conflict region, the star), queries and validation. Included by the public header.
+#ifndef P3DT_INTERNAL_PERIODIC_3_DELAUNAY_TRIANGULATION_3_IMPL_H
+#define P3DT_INTERNAL_PERIODIC_3_DELAUNAY_TRIANGULATION_3_IMPL_H
+
+#include <algorithm>
+#include <iostream>
+#include <numeric>
+#include <tuple>
+
+namespace p3dt {
+
+namespace internal {
+template <class T, class Point>
+struct Is_point_info_pair : std::false_type {};
+template <class Point, class Info>
+struct Is_point_info_pair<std::pair<Point, Info>, Point> : std::true_type {};
+} // namespace internal
+
+// ---- Input --------------------------------------------------------------------------------
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Point
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::checked_point(const Point& p,
+                                                            std::size_t index_in_range) const {
+  auto complain = [&](const char* what) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "p3dt: ";
+    if (index_in_range != std::size_t(-1)) s << "point #" << index_in_range << ' ';
+    else s << "point ";
+    s << '(' << p.x() << ", " << p.y() << ", " << p.z() << ") " << what << " [" << domain().min()
+      << "] .. [" << domain().max() << "] (upper faces identified with lower ones)";
+    throw std::invalid_argument(s.str());
+  };
+  std::array<FT, 3> x = {p.x(), p.y(), p.z()};
+  bool moved = false;
+  for (int a = 0; a < 3; ++a) {
+    if (!CGAL::is_finite(CGAL::to_double(x[a]))) complain("has a NaN or infinite coordinate; the domain is");
+    const FT lo = domain().min_coord(a), hi = domain().max_coord(a);
+    if (x[a] < lo || x[a] > hi) complain("lies outside the periodic domain");
+    if (x[a] == hi) {
+      x[a] = lo; // the same point of the torus, exactly
+      moved = true;
+    }
+  }
+  return moved ? Point(x[0], x[1], x[2]) : p;
+}
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Point
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::canonicalize_point(const Point& p) const {
+  std::array<FT, 3> x = {p.x(), p.y(), p.z()};
+  for (int a = 0; a < 3; ++a) {
+    if (!CGAL::is_finite(CGAL::to_double(x[a])))
+      return checked_point(p, std::size_t(-1)); // throws with the standard message
+    const FT lo = domain().min_coord(a), hi = domain().max_coord(a), c = hi - lo;
+    if (x[a] >= lo && x[a] < hi) continue;
+    if (x[a] == hi) {
+      x[a] = lo;
+      continue;
+    }
+    x[a] -= c * FT(std::floor(CGAL::to_double((x[a] - lo) / c)));
+    if (x[a] < lo || x[a] >= hi) x[a] = lo; // a rounding error away from a face
+  }
+  return Point(x[0], x[1], x[2]);
+}
+
+// ---- Insertion ----------------------------------------------------------------------------
+
+template <class Gt, class Tds_>
+template <class InputIterator>
+std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert(InputIterator first,
+                                                                   InputIterator last, bool) {
+  using Value = typename std::iterator_traits<InputIterator>::value_type;
+  using K = typename Gt::Kernel;
+  const size_type n0 = number_of_vertices();
+  std::vector<Point> points;
+  Cell_handle hint;
+  if constexpr (internal::Is_point_info_pair<Value, Point>::value) {
+    std::vector<typename Value::second_type> infos;
+    for (std::size_t i = 0; first != last; ++first, ++i) {
+      points.push_back(checked_point(first->first, i));
+      infos.push_back(first->second);
+    }
+    std::vector<std::size_t> order(points.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    using Pmap = typename CGAL::Pointer_property_map<Point>::const_type;
+    CGAL::spatial_sort(order.begin(), order.end(),
+                       CGAL::Spatial_sort_traits_adapter_3<K, Pmap>(CGAL::make_property_map(points)));
+    for (std::size_t i : order) {
+      const Vertex_handle v = insert_checked(points[i], hint);
+      v->info() = infos[i];
+      hint = v->cell();
+    }
+  } else {
+    for (std::size_t i = 0; first != last; ++first, ++i) points.push_back(checked_point(*first, i));
+    CGAL::spatial_sort(points.begin(), points.end(), static_cast<const K&>(gt_));
+    for (const Point& p : points) hint = insert_checked(p, hint)->cell();
+  }
+  if (!is_1_cover() && !points.empty()) covering_.try_convert_to_1_sheet(*this);
+  return std::ptrdiff_t(number_of_vertices()) - std::ptrdiff_t(n0);
+}
+
+// Inserting a point of the domain (already checked):
+//  1. empty triangulation: build the first point's lattice in the covering;
+//  2. in the covering: insert the 27 copies one by one (each: locate, conflict region, star),
+//     then let the covering policy switch to 1 sheet when no long edge is left;
+//  3. in 1 sheet: locate, conflict region (checked when the 1-sheet guarantee does not hold:
+//     an insertion that would break the simplicial complex goes back to the covering), star.
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_checked(const Point& q, Cell_handle hint) {
+  if (number_of_vertices() == 0) return insert_first(q);
+  if (!is_1_cover()) return insert_in_covering(q, hint);
+
+  Cell_handle start = start_cell(hint);
+  Offset kq = get_offset(start, 0);
+  Locate_type lt;
+  int li, lj;
+  const Cell_handle c = walk(q, kq, start, lt, li, lj);
+  if (lt == VERTEX) return c->vertex(li);
+  if (!find_conflicts(c, q, kq, covering_.checks_insertions())) {
+    covering_.convert_to_covering(*this);
+    return insert_in_covering(q, Cell_handle());
+  }
+  const Vertex_handle v = fill_hole(q, 0, Vertex_handle());
+  covering_.after_insertion(*this);
+  last_copies_[0] = v;
+  return v;
+}
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_first(const Point& q) {
+  const internal::Sheets h = number_of_sheets();
+  const int n = covering_.copies();
+  const auto cube = internal::perturbed_cube_triangulation(gt_.lifted_predicates(), q);
+  std::vector<Vertex_handle> copies_of_q(static_cast<std::size_t>(n));
+  for (int t = 0; t < n; ++t) {
+    copies_of_q[std::size_t(t)] = tds_.create_vertex();
+    copies_of_q[std::size_t(t)]->set_point(q);
+    copies_of_q[std::size_t(t)]->set_copy_index(t);
+    if (t != 0) copies_of_q[std::size_t(t)]->set_original_link(copies_of_q[0]);
+  }
+  // Every lattice cube of the covering is cut like the reference cube.
+  std::vector<Cell_handle> cells;
+  for (int b = 0; b < n; ++b) {
+    const Offset base = covering_.copy_shift_of(b);
+    for (const auto& tet : cube) {
+      std::array<Vertex_handle, 4> v;
+      std::array<Offset, 4> o;
+      for (int i = 0; i < 4; ++i) {
+        Offset zeta;
+        internal::split(base + internal::cube_corner(tet[std::size_t(i)]), h, zeta, o[std::size_t(i)]);
+        v[std::size_t(i)] = copies_of_q[std::size_t(internal::copy_index(zeta, h))];
+      }
+      const Cell_handle c = tds_.create_cell(v[0], v[1], v[2], v[3]);
+      c->set_offsets(o);
+      cells.push_back(c);
+    }
+  }
+  internal::glue_cells_along_facets(cells);
+  internal::set_vertex_cells(cells);
+  covering_.recount_long_edges(*this);
+  for (int t = 0; t < n && t < 27; ++t) last_copies_[std::size_t(t)] = copies_of_q[std::size_t(t)];
+  return copies_of_q[0];
+}
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_in_covering(const Point& q, Cell_handle hint) {
+  // Copy 0 first: it tells whether q is already there.
+  Cell_handle start = last_copies_[0] != Vertex_handle() ? last_copies_[0]->cell() : start_cell(hint);
+  Offset kq = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
+  Locate_type lt;
+  int li, lj;
+  Cell_handle c = walk(q, kq, start, lt, li, lj);
+  if (lt == VERTEX) return original(c->vertex(li));
+  find_conflicts(c, q, kq, false);
+  const Vertex_handle v0 = fill_hole(q, 0, Vertex_handle());
+  for (int copy = 1; copy < covering_.copies(); ++copy) {
+    const Vertex_handle near = last_copies_[std::size_t(copy)];
+    start = near != Vertex_handle() ? near->cell() : v0->cell();
+    const Vertex_handle ref = near != Vertex_handle() ? near : v0;
+    // Start in the frame where the reference copy is, shifted to this copy.
+    kq = get_offset(start, start->index(ref)) - covering_.copy_shift_of(ref->copy_index()) +
+         covering_.copy_shift_of(copy);
+    c = walk(q, kq, start, lt, li, lj);
+    find_conflicts(c, q, kq, false);
+    last_copies_[std::size_t(copy)] = fill_hole(q, copy, v0);
+  }
+  last_copies_[0] = v0;
+  covering_.after_insertion(*this);
+  return v0;
+}
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Cell_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::start_cell(Cell_handle hint) const {
+  if (hint != Cell_handle()) return hint;
+  if (last_copies_[0] != Vertex_handle()) return last_copies_[0]->cell();
+  return tds_.cells_begin();
+}
+
+// The frame of a cell is the lift given by its stored offsets. Crossing the facet i of c into
+// its neighbour n changes the frame by the difference of a shared vertex's lifts.
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Offset
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::frame_shift(Cell_handle c, int i, Cell_handle n) const {
+  const int iu = (i + 1) & 3;
+  const int ju = n->index(c->vertex(iu));
+  return internal::scale(n->offset(ju) - c->offset(iu), number_of_sheets());
+}
+
+// Visibility walk (remembering, stochastic), in the universal cover: kq is the query's lift in
+// the current cell's frame and follows it across each facet.
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Cell_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::walk(const Point& q, Offset& kq, Cell_handle c,
+                                                   Locate_type& lt, int& li, int& lj) const {
+  const auto& pred = gt_.lifted_predicates();
+  unsigned rnd = 0x2545F491u;
+  int came_from = -1;
+  for (;;) {
+    std::array<const Point*, 4> p;
+    std::array<Offset, 4> k;
+    for (int i = 0; i < 4; ++i) {
+      p[std::size_t(i)] = &c->vertex(i)->point();
+      k[std::size_t(i)] = get_offset(c, i);
+    }
+    rnd = rnd * 1103515245u + 12345u;
+    const int i0 = int(rnd >> 16) & 3;
+    int zeros = 0, zero_at[4] = {-1, -1, -1, -1};
+    bool moved = false;
+    for (int t = 0; t < 4; ++t) {
+      const int i = (i0 + t) & 3;
+      if (i == came_from) continue;
+      std::array<const Point*, 4> pp = p;
+      std::array<Offset, 4> kk = k;
+      pp[std::size_t(i)] = &q;
+      kk[std::size_t(i)] = kq;
+      const CGAL::Orientation o =
+          pred.orientation(*pp[0], kk[0], *pp[1], kk[1], *pp[2], kk[2], *pp[3], kk[3]);
+      if (o == CGAL::NEGATIVE) {
+        const Cell_handle n = c->neighbor(i);
+        kq += frame_shift(c, i, n);
+        came_from = n->index(c);
+        c = n;
+        moved = true;
+        break;
+      }
+      if (o == CGAL::COPLANAR) zero_at[zeros++] = i;
+    }
+    if (moved) continue;
+    li = lj = -1;
+    if (zeros == 0) {
+      lt = CELL;
+    } else if (zeros == 1) {
+      lt = FACET;
+      li = zero_at[0];
+    } else {
+      int rest[4], n = 0;
+      for (int i = 0; i < 4; ++i)
+        if (std::find(zero_at, zero_at + zeros, i) == zero_at + zeros) rest[n++] = i;
+      lt = zeros == 2 ? EDGE : VERTEX;
+      li = rest[0];
+      if (zeros == 2) lj = rest[1];
+    }
+    return c;
+  }
+}
+
+template <class Gt, class Tds_>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::in_conflict(Cell_handle c, const Point& q,
+                                                               const Offset& kq) const {
+  const Offset k0 = get_offset(c, 0), k1 = get_offset(c, 1), k2 = get_offset(c, 2),
+               k3 = get_offset(c, 3);
+  return gt_.lifted_predicates().side_of_oriented_sphere_perturbed(
+             c->vertex(0)->point(), k0, c->vertex(1)->point(), k1, c->vertex(2)->point(), k2,
+             c->vertex(3)->point(), k3, q, kq) == CGAL::ON_POSITIVE_SIDE;
+}
+
+// Bowyer–Watson conflict region, grown from the located cell c. With `check`, also verifies
+// that the region lifts to the universal cover without overlapping its own translates and that
+// the new vertex would be joined to each vertex by one edge only (no 1- or 2-cycle, Theorem 2);
+// returns false (marks cleared, nothing changed) when it does not.
+template <class Gt, class Tds_>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::find_conflicts(Cell_handle c0, const Point& q,
+                                                                  const Offset& kq0, bool check) {
+  conflicts_.clear();
+  conflict_lift_.clear();
+  boundary_cells_.clear();
+  boundary_lift_.clear();
+  boundary_.clear();
+  c0->tds_data().mark_in_conflict();
+  c0->scratch() = 0;
+  conflicts_.push_back(c0);
+  conflict_lift_.push_back(kq0);
+  bool ok = true;
+  for (std::size_t n = 0; n < conflicts_.size() && ok; ++n) {
+    const Cell_handle c = conflicts_[n];
+    const Offset kq = conflict_lift_[n];
+    for (int i = 0; i < 4; ++i) {
+      const Cell_handle nb = c->neighbor(i);
+      const Offset kn = kq + frame_shift(c, i, nb);
+      if (nb->tds_data().is_in_conflict()) {
+        if (check && conflict_lift_[std::size_t(nb->scratch())] != kn) ok = false;
+      } else if (nb->tds_data().is_on_boundary()) {
+        if (check && boundary_lift_[std::size_t(nb->scratch())] != kn) ok = false;
+        boundary_.push_back({c, i});
+      } else if (in_conflict(nb, q, kn)) {
+        nb->tds_data().mark_in_conflict();
+        nb->scratch() = std::int32_t(conflicts_.size());
+        conflicts_.push_back(nb);
+        conflict_lift_.push_back(kn);
+      } else {
+        nb->tds_data().mark_on_boundary();
+        nb->scratch() = std::int32_t(boundary_cells_.size());
+        boundary_cells_.push_back(nb);
+        boundary_lift_.push_back(kn);
+        boundary_.push_back({c, i});
+      }
+      if (!ok) break;
+    }
+  }
+  if (ok && check) {
+    for (const Boundary_facet& b : boundary_) {
+      const Offset kq = conflict_lift_[std::size_t(b.cell->scratch())];
+      for (int j = 0; j < 4 && ok; ++j) {
+        if (j == b.index) continue;
+        const Vertex_handle u = b.cell->vertex(j);
+        const Offset rel = get_offset(b.cell, j) - kq;
+        if (u->scratch() < 0) {
+          u->scratch() = std::int32_t(marked_vertices_.size());
+          marked_vertices_.push_back(u);
+          vertex_lift_.push_back(rel);
+        } else if (vertex_lift_[std::size_t(u->scratch())] != rel) {
+          ok = false;
+        }
+      }
+    }
+    for (const Vertex_handle& u : marked_vertices_) u->scratch() = -1;
+    marked_vertices_.clear();
+    vertex_lift_.clear();
+  }
+  if (!ok) clear_conflict_marks();
+  return ok;
+}
+
+template <class Gt, class Tds_>
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::clear_conflict_marks() {
+  for (const Cell_handle& c : conflicts_) c->tds_data().clear();
+  for (const Cell_handle& c : boundary_cells_) c->tds_data().clear();
+}
+
+// Replaces the conflict region by the star of the new vertex. Each boundary facet (c, i) gets
+// a new cell, c's vertex i replaced by the new one; the slot c->neighbor(i) of the doomed cell
+// c then records the new cell, which lets each new cell find its neighbours by turning around
+// the edges of the hole's boundary inside the region.
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int copy,
+                                                        Vertex_handle original) {
+  const Vertex_handle v = tds_.create_vertex();
+  v->set_point(q);
+  v->set_copy_index(copy);
+  v->set_original_link(original);
+  const internal::Sheets h = number_of_sheets();
+  const Offset zeta = covering_.copy_shift_of(copy);
+
+  new_cells_.clear();
+  for (const Boundary_facet& b : boundary_) {
+    const Cell_handle c = b.cell, out = c->neighbor(b.index);
+    const Offset kq = conflict_lift_[std::size_t(c->scratch())];
+    std::array<Offset, 4> o;
+    std::array<Vertex_handle, 4> w;
+    for (int j = 0; j < 4; ++j) {
+      if (j == b.index) {
+        w[std::size_t(j)] = v;
+        for (int a = 0; a < 3; ++a) o[std::size_t(j)][a] = (kq[a] - zeta[a]) / h[std::size_t(a)];
+      } else {
+        w[std::size_t(j)] = c->vertex(j);
+        o[std::size_t(j)] = c->offset(j);
+      }
+    }
+    const Cell_handle nc = tds_.create_cell(w[0], w[1], w[2], w[3]);
+    nc->set_offsets(o);
+    nc->set_neighbor(b.index, out);
+    out->set_neighbor(out->index(c), nc);
+    c->set_neighbor(b.index, nc);
+    new_cells_.push_back(nc);
+  }
+  for (std::size_t n = 0; n < new_cells_.size(); ++n) {
+    const Cell_handle nc = new_cells_[n], c = boundary_[n].cell;
+    const int i = boundary_[n].index;
+    for (int j = 0; j < 4; ++j) {
+      if (j == i || nc->neighbor(j) != Cell_handle()) continue;
+      // Turn around the edge (a, b) of the hole's boundary shared by facets i and j of nc.
+      int ia = 0;
+      while (ia == i || ia == j) ++ia;
+      const int ib = 6 - i - j - ia;
+      const Vertex_handle a = c->vertex(ia), bv = c->vertex(ib);
+      Vertex_handle z = c->vertex(i); // third vertex of the facet being crossed
+      Cell_handle cur = c;
+      int k = j;
+      for (;;) {
+        const Cell_handle nxt = cur->neighbor(k);
+        if (!nxt->tds_data().is_in_conflict()) { // the new cell on boundary facet (cur, k)
+          const int m = cur->index(z);
+          nc->set_neighbor(j, nxt);
+          nxt->set_neighbor(m, nc);
+          break;
+        }
+        const int kz = nxt->index(z);
+        const int y = 6 - kz - nxt->index(a) - nxt->index(bv);
+        z = nxt->vertex(y);
+        cur = nxt;
+        k = kz;
+      }
+    }
+  }
+  v->set_cell(new_cells_.front());
+  for (const Cell_handle& nc : new_cells_)
+    for (int j = 0; j < 4; ++j) nc->vertex(j)->set_cell(nc);
+  for (const Cell_handle& c : conflicts_) {
+    covering_.cell_deleted(c);
+    tds_.delete_cell(c);
+  }
+  for (const Cell_handle& c : boundary_cells_) c->tds_data().clear();
+  for (const Cell_handle& nc : new_cells_) covering_.cell_created(*this, nc);
+  return v;
+}
+
+// ---- Queries ------------------------------------------------------------------------------
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Cell_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::locate(const Point& p, Offset& lo, Locate_type& lt,
+                                                     int& li, int& lj, Cell_handle start) const {
+  li = lj = -1;
+  lo = Offset();
+  if (number_of_vertices() == 0) {
+    lt = EMPTY;
+    return Cell_handle();
+  }
+  const Point q = checked_point(p, std::size_t(-1));
+  if (start == Cell_handle()) start = tds_.cells_begin();
+  lo = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
+  return walk(q, lo, start, lt, li, lj);
+}
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::nearest_vertex(const Point& p, Cell_handle start) const {
+  if (number_of_vertices() == 0) return Vertex_handle();
+  const auto& pred = gt_.lifted_predicates();
+  Offset kq;
+  Locate_type lt;
+  int li, lj;
+  const Point q = checked_point(p, std::size_t(-1));
+  const Cell_handle c = locate(q, kq, lt, li, lj, start);
+  Vertex_handle best = c->vertex(0);
+  Offset kb = get_offset(c, 0);
+  for (int i = 1; i < 4; ++i)
+    if (pred.compare_distance(q, kq, c->vertex(i)->point(), get_offset(c, i), best->point(), kb) ==
+        CGAL::SMALLER) {
+      best = c->vertex(i);
+      kb = get_offset(c, i);
+    }
+  // Greedy descent on the Delaunay graph of the universal cover: a vertex with no nearer
+  // neighbour is the nearest vertex.
+  std::vector<Cell_handle> star;
+  for (bool improved = true; improved;) {
+    improved = false;
+    star.assign(1, best->cell());
+    Vertex_handle next = best;
+    Offset knext = kb;
+    for (std::size_t s = 0; s < star.size(); ++s) {
+      const Cell_handle cc = star[s];
+      const int jb = cc->index(best);
+      const Offset shift = kb - get_offset(cc, jb); // this cell's frame -> best's frame
+      for (int i = 0; i < 4; ++i) {
+        if (i == jb) continue;
+        const Offset ku = get_offset(cc, i) + shift;
+        if (pred.compare_distance(q, kq, cc->vertex(i)->point(), ku, next->point(), knext) ==
+            CGAL::SMALLER) {
+          next = cc->vertex(i);
+          knext = ku;
+        }
+        const Cell_handle nb = cc->neighbor(i); // facets opposite i != jb contain best
+        if (std::find(star.begin(), star.end(), nb) == star.end()) star.push_back(nb);
+      }
+    }
+    if (next != best) {
+      best = next;
+      kb = knext;
+      improved = true;
+    }
+  }
+  return original(best);
+}
+
+// ---- Copies and validity ------------------------------------------------------------------
+
+template <class Gt, class Tds_>
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::relink_copies() {
+  forget_hints();
+  if (copies() == 1) return;
+  std::vector<Vertex_handle> v;
+  for (auto it = tds_.vertices_begin(); it != tds_.vertices_end(); ++it) v.push_back(it);
+  auto key = [](const Vertex_handle& w) {
+    return std::make_tuple(w->point().x(), w->point().y(), w->point().z(), w->copy_index());
+  };
+  std::sort(v.begin(), v.end(), [&](const Vertex_handle& a, const Vertex_handle& b) { return key(a) < key(b); });
+  Vertex_handle orig;
+  for (const Vertex_handle& w : v) {
+    if (w->copy_index() == 0) {
+      orig = w;
+      w->set_original_link(Vertex_handle());
+    } else {
+      w->set_original_link(orig);
+    }
+  }
+}
+
+template <class Gt, class Tds_>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::is_valid(bool verbose) const {
+  auto fail = [&](const char* why) {
+    if (verbose) std::cerr << "p3dt::is_valid: " << why << '\n';
+    return false;
+  };
+  if (tds_.number_of_vertices() == 0)
+    return tds_.number_of_cells() == 0 ? true : fail("cells without vertices");
+  if (!tds_.is_valid(verbose)) return fail("the data structure is invalid");
+  const internal::Sheets h = number_of_sheets();
+  const auto& pred = gt_.lifted_predicates();
+
+  std::vector<size_type> per_copy(copies(), 0);
+  for (auto v = tds_.vertices_begin(); v != tds_.vertices_end(); ++v) {
+    for (int a = 0; a < 3; ++a)
+      if (!(v->point()[a] >= domain().min_coord(a) && v->point()[a] < domain().max_coord(a)))
+        return fail("a vertex lies outside the half-open domain");
+    if (size_type(v->copy_index()) >= copies()) return fail("a copy index exceeds the sheets");
+    ++per_copy[size_type(v->copy_index())];
+    const Vertex_handle o = original(v);
+    if (o->copy_index() != 0 || !(o->point() == v->point()))
+      return fail("a copy is not linked to its original");
+  }
+  for (size_type n : per_copy)
+    if (n != per_copy[0]) return fail("the points do not all have the same number of copies");
+
+  std::size_t long_edges = 0;
+  for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c) {
+    std::array<Offset, 4> k;
+    for (int i = 0; i < 4; ++i) k[std::size_t(i)] = get_offset(c, i);
+    const Offset m = internal::min_offset(internal::min_offset(c->offset(0), c->offset(1)),
+                                          internal::min_offset(c->offset(2), c->offset(3)));
+    if (!m.is_null()) return fail("cell offsets are not normalised");
+    if (pred.orientation(c->vertex(0)->point(), k[0], c->vertex(1)->point(), k[1],
+                         c->vertex(2)->point(), k[2], c->vertex(3)->point(), k[3]) != CGAL::POSITIVE)
+      return fail("a cell is not positively oriented");
+    for (int i = 0; i < 4; ++i) {
+      const Cell_handle n = c->neighbor(i);
+      const int mi = n->index(Cell_handle(c));
+      const Offset shift = frame_shift(c, i, n);
+      for (int j = 1; j < 4; ++j) {
+        const int iu = (i + j) & 3;
+        if (internal::scale(n->offset(n->index(c->vertex(iu))) - c->offset(iu), h) != shift)
+          return fail("the offsets of two neighbours disagree on their common facet");
+      }
+      const Offset km = get_offset(n, mi) - shift;
+      if (pred.side_of_oriented_sphere_perturbed(c->vertex(0)->point(), k[0], c->vertex(1)->point(), k[1],
+                                                 c->vertex(2)->point(), k[2], c->vertex(3)->point(), k[3],
+                                                 n->vertex(mi)->point(), km) != CGAL::ON_NEGATIVE_SIDE)
+        return fail("a facet is not locally Delaunay");
+    }
+    if (covering_.mode() != internal::Covering_mode::one_sheet_guaranteed) {
+      const int nl = covering_.count_long_edges(*this, c);
+      if (nl != c->long_edge_count()) return fail("a cell's long-edge count is stale");
+      long_edges += std::size_t(nl);
+    }
+  }
+  if (long_edges != covering_.long_edge_incidences()) return fail("the long-edge total is stale");
+  if (is_1_cover() && !covering_.projection_is_simplicial_complex(*this))
+    return fail("the 1-sheeted triangulation is not a simplicial complex");
+  return true;
+}
+
+} // namespace p3dt
+
+#endif // P3DT_INTERNAL_PERIODIC_3_DELAUNAY_TRIANGULATION_3_IMPL_H

@@ -1,0 +1,163 @@
+// p3dt — periodic Delaunay triangulations of the 3D flat torus.
+// SPDX-License-Identifier: MIT
+//
+// Text stream format (all numbers in decimal, points with 17 significant digits, so doubles
+// round-trip exactly):
+//   p3dt-periodic-3-delaunay 1
+//   xmin ymin zmin xmax ymax zmax
+//   hx hy hz mode                      (sheets; mode 0 covering, 1 checked, 2 guaranteed)
+//   V, then V lines:  x y z copy original   (original: -1, or the index of copy 0)
+//   C, then C lines:  v0 v1 v2 v3  o0 o1 o2 o3 (each offset: 3 integers, period units)
+// Neighbours are not written: reading rebuilds them from the vertices, then checks the whole
+// triangulation with is_valid(); malformed or inconsistent input throws std::runtime_error and
+// leaves the target unchanged. User data in vertices and cells is not written.
+#ifndef P3DT_INTERNAL_TRIANGULATION_IO_H
+#define P3DT_INTERNAL_TRIANGULATION_IO_H
+
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace p3dt {
+namespace internal {
+
+template <class Tr>
+struct Triangulation_io {
+  using Vertex_handle = typename Tr::Vertex_handle;
+  using Cell_handle = typename Tr::Cell_handle;
+  using Point = typename Tr::Point;
+  using FT = typename Tr::FT;
+  static constexpr const char* magic = "p3dt-periodic-3-delaunay";
+
+  static void write(std::ostream& os, const Tr& t) {
+    const auto old_precision = os.precision(17);
+    const auto& d = t.domain();
+    os << magic << " 1\n"
+       << d.xmin() << ' ' << d.ymin() << ' ' << d.zmin() << ' ' << d.xmax() << ' ' << d.ymax()
+       << ' ' << d.zmax() << '\n';
+    const auto h = t.number_of_sheets();
+    os << h[0] << ' ' << h[1] << ' ' << h[2] << ' ' << int(t.covering_.mode()) << '\n';
+    os << t.tds_.number_of_vertices() << '\n';
+    std::int32_t n = 0;
+    for (auto v = t.tds_.vertices_begin(); v != t.tds_.vertices_end(); ++v) v->scratch() = n++;
+    for (auto v = t.tds_.vertices_begin(); v != t.tds_.vertices_end(); ++v) {
+      const Vertex_handle o = v->original_link();
+      os << v->point().x() << ' ' << v->point().y() << ' ' << v->point().z() << ' '
+         << v->copy_index() << ' ' << (o == Vertex_handle() ? -1 : o->scratch()) << '\n';
+    }
+    os << t.tds_.number_of_cells() << '\n';
+    for (auto c = t.tds_.cells_begin(); c != t.tds_.cells_end(); ++c) {
+      for (int i = 0; i < 4; ++i) os << c->vertex(i)->scratch() << ' ';
+      for (int i = 0; i < 4; ++i) os << ' ' << c->offset(i);
+      os << '\n';
+    }
+    for (auto v = t.tds_.vertices_begin(); v != t.tds_.vertices_end(); ++v) v->scratch() = -1;
+    os.precision(old_precision);
+  }
+
+  static void read(std::istream& is, Tr& target) {
+    auto bad = [](const std::string& why) -> void {
+      throw std::runtime_error("p3dt: cannot read a triangulation: " + why);
+    };
+    std::string word;
+    int version = 0;
+    if (!(is >> word >> version) || word != magic || version != 1) bad("missing header");
+    double b[6];
+    for (double& x : b)
+      if (!(is >> x)) bad("malformed domain");
+    Tr t(target.geom_traits());
+    try {
+      t.gt_.set_domain(typename Tr::Iso_cuboid(b[0], b[1], b[2], b[3], b[4], b[5]));
+    } catch (const std::invalid_argument& e) {
+      bad(e.what());
+    }
+    Sheets h;
+    int mode = -1;
+    if (!(is >> h[0] >> h[1] >> h[2] >> mode)) bad("malformed covering state");
+    const bool covering = h == Sheets{3, 3, 3} && mode == 0;
+    const bool one = h == Sheets{1, 1, 1} && (mode == 1 || mode == 2);
+    if (!covering && !one) bad("unknown covering state");
+    t.covering_.set_state(Covering_mode::one_sheet_checked, h);
+    const int copies = number_of_copies(h);
+
+    long long nv = -1;
+    if (!(is >> nv) || nv < 0 || nv % copies != 0 || nv > std::numeric_limits<std::int32_t>::max())
+      bad("bad vertex count");
+    std::vector<Vertex_handle> vertex;
+    vertex.reserve(std::size_t(std::min<long long>(nv, 1 << 20)));
+    for (long long n = 0; n < nv; ++n) {
+      double x, y, z;
+      int copy = -1;
+      long long orig = -2;
+      if (!(is >> x >> y >> z >> copy >> orig)) bad("malformed vertex");
+      Point p;
+      try {
+        p = t.checked_point(Point(x, y, z), std::size_t(n));
+      } catch (const std::invalid_argument& e) {
+        bad(e.what());
+      }
+      if (!(p == Point(x, y, z))) bad("a vertex lies on an upper face of the domain");
+      if (copy < 0 || copy >= copies || (copy == 0) != (orig == -1) || orig >= n ||
+          (orig >= 0 && (vertex[std::size_t(orig)]->copy_index() != 0 ||
+                         !(vertex[std::size_t(orig)]->point() == p))))
+        bad("inconsistent copy information");
+      const Vertex_handle v = t.tds_.create_vertex();
+      v->set_point(p);
+      v->set_copy_index(copy);
+      if (orig >= 0) v->set_original_link(vertex[std::size_t(orig)]);
+      vertex.push_back(v);
+    }
+    long long nc = -1;
+    if (!(is >> nc) || nc < 0 || nc > 64 * (nv + 1)) bad("bad cell count");
+    if ((nv == 0) != (nc == 0)) bad("vertices without cells or cells without vertices");
+    std::vector<Cell_handle> cells;
+    for (long long n = 0; n < nc; ++n) {
+      long long vi[4];
+      std::array<Offset, 4> o;
+      for (long long& i : vi)
+        if (!(is >> i) || i < 0 || i >= nv) bad("bad vertex index in a cell");
+      for (Offset& off : o)
+        if (!(is >> off) || !fits_cell_offset(off)) bad("bad offset in a cell");
+      const Cell_handle c = t.tds_.create_cell(vertex[std::size_t(vi[0])], vertex[std::size_t(vi[1])],
+                                               vertex[std::size_t(vi[2])], vertex[std::size_t(vi[3])]);
+      c->set_offsets(o);
+      cells.push_back(c);
+    }
+    try {
+      glue_cells_along_facets(cells);
+    } catch (const std::runtime_error& e) {
+      bad(e.what());
+    }
+    set_vertex_cells(cells);
+    for (const Vertex_handle& v : vertex)
+      if (v->cell() == Cell_handle()) bad("a vertex belongs to no cell");
+    t.covering_.set_state(Covering_mode(mode == 0 ? 0 : 1), h);
+    t.covering_.recount_long_edges(t);
+    if (mode == 2) {
+      if (t.covering_.long_edge_incidences() != 0) bad("claims the 1-sheet guarantee but has long edges");
+      t.covering_.set_state(Covering_mode::one_sheet_guaranteed, h);
+    }
+    if (!t.is_valid()) bad("the cells are not a valid periodic Delaunay triangulation");
+    target.swap(t);
+  }
+};
+
+} // namespace internal
+
+template <class Gt, class Tds>
+std::ostream& operator<<(std::ostream& os, const Periodic_3_Delaunay_triangulation_3<Gt, Tds>& t) {
+  internal::Triangulation_io<Periodic_3_Delaunay_triangulation_3<Gt, Tds>>::write(os, t);
+  return os;
+}
+
+template <class Gt, class Tds>
+std::istream& operator>>(std::istream& is, Periodic_3_Delaunay_triangulation_3<Gt, Tds>& t) {
+  internal::Triangulation_io<Periodic_3_Delaunay_triangulation_3<Gt, Tds>>::read(is, t);
+  return is;
+}
+
+} // namespace p3dt
+
+#endif // P3DT_INTERNAL_TRIANGULATION_IO_H

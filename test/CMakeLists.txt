@@ -1,0 +1,43 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ---------------------------------------------------------------------------
+# Unit tests: every test/*.cpp goes into one executable.  The sources are
+# written in parallel with this file, so an empty glob is not an error.
+# ---------------------------------------------------------------------------
+file(GLOB P3DT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+
+if(P3DT_TEST_SOURCES)
+  add_executable(p3dt_tests ${P3DT_TEST_SOURCES})
+  target_link_libraries(p3dt_tests PRIVATE p3dt::p3dt GTest::gtest_main)
+  # Lets tests write #include "support/oracle.h".
+  target_include_directories(p3dt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(p3dt_tests PRIVATE -Wall -Wextra)
+  gtest_discover_tests(p3dt_tests DISCOVERY_TIMEOUT 120)
+else()
+  message(STATUS "p3dt: no test/*.cpp sources found, not building p3dt_tests")
+endif()
+
+# ---------------------------------------------------------------------------
+# Packaging test: install this build tree into a scratch prefix, then build
+# and run a separate project that consumes it through find_package(p3dt).
+# ---------------------------------------------------------------------------
+set(P3DT_CONSUMER_WORK_DIR "${CMAKE_CURRENT_BINARY_DIR}/consumer_package")
+
+add_test(NAME consumer_package
+  COMMAND ${CMAKE_COMMAND}
+    "-DP3DT_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "-DP3DT_BUILD_CONFIG=$<CONFIG>"
+    "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer"
+    "-DWORK_DIR=${P3DT_CONSUMER_WORK_DIR}"
+    "-DCONSUMER_GENERATOR=${CMAKE_GENERATOR}"
+    "-DCONSUMER_GENERATOR_PLATFORM=${CMAKE_GENERATOR_PLATFORM}"
+    "-DCONSUMER_GENERATOR_TOOLSET=${CMAKE_GENERATOR_TOOLSET}"
+    "-DCONSUMER_MAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+    "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DCONSUMER_CGAL_DIR=${CGAL_DIR}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer_package PROPERTIES
+  TIMEOUT 900
+  LABELS packaging)

@@ -299,14 +299,7 @@ public:
   /// as the lower one. Throws std::invalid_argument, leaving the triangulation unchanged, if
   /// p has a NaN or infinite coordinate or lies outside the closed domain.
   Vertex_handle insert(const Point& p, Cell_handle hint = Cell_handle()) {
-    const Point q = checked_point(p, std::size_t(-1));
-    const Vertex_handle v = insert_checked(q, hint);
-    if (!is_1_cover() && number_of_vertices() >= next_projection_test_) {
-      // Amortised O(1): try the simplicial-complex test each time the point count doubles.
-      next_projection_test_ = 2 * number_of_vertices();
-      covering_.try_convert_to_1_sheet(*this);
-    }
-    return v;
+    return insert_checked(checked_point(p, std::size_t(-1)), hint);
   }
 
   /// Inserts the points of [first, last) after sorting them along a space-filling curve

@@ -14,8 +14,8 @@ namespace p3dt {
 
 /// Cell base of the triangulation data structure of a periodic triangulation. Adds to `Cb` one
 /// 32-bit word holding the offsets of the four vertices (which periodic representative of each
-/// vertex the cell uses, in units of the stored torus's period) and the cell's count of long
-/// edges, plus a scratch integer. Use it as CGAL's `Periodic_3_triangulation_ds_cell_base_3`.
+/// vertex the cell uses, in units of the stored torus's period) and which of its six edges are
+/// long, plus a scratch integer. Use it as CGAL's `Periodic_3_triangulation_ds_cell_base_3`.
 template <class Cb = CGAL::Triangulation_ds_cell_base_3<>>
 class Periodic_3_triangulation_ds_cell_base_3 : public Cb {
 public:
@@ -42,14 +42,16 @@ public:
   Offset offset(int i) const { return internal::unpack_offset(word_, i); }
   /// Sets the four offsets, translated so that their component-wise minimum is zero.
   void set_offsets(const std::array<Offset, 4>& o) {
-    word_ = internal::pack_long_edge_count(internal::pack_normalized(o), long_edge_count());
+    word_ = internal::pack_long_edge_mask(internal::pack_normalized(o), long_edge_mask());
   }
   std::uint32_t offset_word() const { return word_; }
   void set_offset_word(std::uint32_t w) { word_ = w; }
 
-  /// Number of this cell's edges that are long (see the covering policy).
-  int long_edge_count() const { return internal::unpack_long_edge_count(word_); }
-  void set_long_edge_count(int n) { word_ = internal::pack_long_edge_count(word_, n); }
+  /// Which of this cell's edges are long (bit internal::edge_index(i, j) for edge (i, j); see
+  /// the covering policy), and how many.
+  unsigned long_edge_mask() const { return internal::unpack_long_edge_mask(word_); }
+  void set_long_edge_mask(unsigned m) { word_ = internal::pack_long_edge_mask(word_, m); }
+  int long_edge_count() const { return internal::popcount6(long_edge_mask()); }
 
   /// Scratch integer for algorithms (marks, indices); meaningless between operations.
   std::int32_t& scratch() const { return scratch_; }

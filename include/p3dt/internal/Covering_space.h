@@ -65,9 +65,20 @@ public:
 
   void cell_created(const Tr& tr, Cell_handle c) {
     if (mode_ == Covering_mode::one_sheet_guaranteed) return;
-    const int n = count_long_edges(tr, c);
-    c->set_long_edge_count(n);
-    long_edges_ += std::size_t(n);
+    const unsigned m = long_edge_mask(tr, c);
+    c->set_long_edge_mask(m);
+    long_edges_ += std::size_t(popcount6(m));
+  }
+  /// A cell of an insertion's star: `c` is `parent` with vertex i replaced by the new vertex,
+  /// so only the three edges at i are new; the others keep the parent's verdict.
+  void cell_created(const Tr& tr, Cell_handle c, unsigned parent_mask, int i) {
+    if (mode_ == Covering_mode::one_sheet_guaranteed) return;
+    unsigned at_i = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != i) at_i |= 1u << edge_index(i, j);
+    const unsigned m = (parent_mask & ~at_i) | long_edge_mask(tr, c, at_i);
+    c->set_long_edge_mask(m);
+    long_edges_ += std::size_t(popcount6(m));
   }
   void cell_deleted(Cell_handle c) {
     if (mode_ == Covering_mode::one_sheet_guaranteed) return;
@@ -232,25 +243,24 @@ public:
   void recount_long_edges(const Tr& tr) {
     long_edges_ = 0;
     for (auto c = tr.tds().cells_begin(); c != tr.tds().cells_end(); ++c) {
-      if (mode_ == Covering_mode::one_sheet_guaranteed) {
-        c->set_long_edge_count(0);
-      } else {
-        const int n = count_long_edges(tr, c);
-        c->set_long_edge_count(n);
-        long_edges_ += std::size_t(n);
-      }
+      c->set_long_edge_mask(0);
+      cell_created(tr, c);
     }
   }
 
-  int count_long_edges(const Tr& tr, Cell_handle c) const {
+  /// The long edges of c among those in `which` (a mask of edge indices).
+  unsigned long_edge_mask(const Tr& tr, Cell_handle c, unsigned which = 0x3Fu) const {
     const auto& pred = tr.geom_traits().lifted_predicates();
     std::array<Offset, 4> k;
-    for (int i = 0; i < 4; ++i) k[i] = lift(c, i);
-    int n = 0;
+    for (int i = 0; i < 4; ++i) k[std::size_t(i)] = lift(c, i);
+    unsigned m = 0;
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
-        n += pred.is_long_edge(c->vertex(i)->point(), k[i], c->vertex(j)->point(), k[j]) ? 1 : 0;
-    return n;
+        if ((which >> edge_index(i, j)) & 1u)
+          if (pred.is_long_edge(c->vertex(i)->point(), k[std::size_t(i)], c->vertex(j)->point(),
+                                k[std::size_t(j)]))
+            m |= 1u << edge_index(i, j);
+    return m;
   }
 
 private:

@@ -29,6 +29,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <type_traits>
 
 namespace p3dt {
 namespace internal {
@@ -53,6 +55,7 @@ public:
       ce_[a] = CGAL::NT_converter<FT, Exact>()(c[a]);
     }
     const int m = (c[0] <= c[1] && c[0] <= c[2]) ? 0 : (c[1] <= c[2] ? 1 : 2);
+    cmin_ = c[m];
     cmin_i_ = ci_[m];
     cmin_e_ = ce_[m];
   }
@@ -148,6 +151,25 @@ public:
   /// The paper's long edge: |(q,kq) − (p,kp)| ≥ c_min/√6, decided exactly as 6·|d|² ≥ c_min²
   /// (an edge of length exactly c_min/√6 is not "shorter than" the threshold, so it is long).
   bool is_long_edge(const Point& p, const Offset& kp, const Point& q, const Offset& kq) const {
+    if constexpr (std::is_same_v<FT, double>) {
+      // Semi-static filter. With u = 2^-53, each difference d_a = (q_a - p_a) + dk_a·c_a is
+      // computed with three roundings, so |d̃_a − d_a| ≤ e_a = 4u(|q_a − p_a| + |dk_a·c_a| + |d̃_a|).
+      // Then |Σd̃² − Σd²| ≤ Σ(2|d̃_a|e_a + e_a²), and the final products and sum add at most
+      // 8u(6Σd̃² + c_min²) to the comparison. Outside that margin the double answer is exact.
+      constexpr double u = 1.0 / 9007199254740992.0; // 2^-53
+      double s = 0, e = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double t1 = q[a] - p[a], t2 = double(kq[a] - kp[a]) * c_[a], d = t1 + t2;
+        const double ea = 4 * u * (std::fabs(t1) + std::fabs(t2) + std::fabs(d));
+        s += d * d;
+        e += 2 * std::fabs(d) * ea + ea * ea;
+      }
+      const double lhs = 6 * s, rhs = cmin_ * cmin_;
+      const double margin = 6 * e + 8 * u * (lhs + rhs);
+      const bool in_range = rhs > 1e-250 && rhs < 1e250 && lhs < 1e250; // no under/overflow
+      if (in_range && lhs - rhs > margin) return true;
+      if (in_range && rhs - lhs > margin) return false;
+    }
     const std::array<const Point*, 2> pts = {&p, &q};
     const std::array<Offset, 2> k = {Offset(), kq - kp};
     {
@@ -208,6 +230,7 @@ private:
   std::array<FT, 3> c_;
   std::array<Interval, 3> ci_;
   std::array<Exact, 3> ce_;
+  FT cmin_;
   Interval cmin_i_;
   Exact cmin_e_;
 };

@@ -73,7 +73,7 @@ bool is_canonical_lift_set(OffsetIt first, OffsetIt last, const Sheets& h) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The cell word: four cell offsets and the cell's long-edge count packed in 32 bits.
+// The cell word: four cell offsets and the cell's long edges packed in 32 bits.
 //
 // A stored cell has its offsets normalised so that their component-wise minimum is 0. The
 // circumscribed ball of a Delaunay cell contains no lattice point of any vertex's orbit, so it
@@ -83,8 +83,8 @@ bool is_canonical_lift_set(OffsetIt first, OffsetIt last, const Sheets& h) {
 constexpr int cell_offset_bits_per_axis = 2;
 constexpr int cell_offset_bits_per_vertex = 3 * cell_offset_bits_per_axis;
 constexpr int cell_offset_max = (1 << cell_offset_bits_per_axis) - 1;
-constexpr int long_edge_count_shift = 4 * cell_offset_bits_per_vertex; // after the 4 offsets
-constexpr int long_edge_count_bits = 3;                                // 0..6 edges
+constexpr int long_edge_mask_shift = 4 * cell_offset_bits_per_vertex; // after the 4 offsets
+constexpr int long_edge_mask_bits = 6;                                // one bit per edge
 
 constexpr std::uint32_t low_bits(int n) { return (std::uint32_t(1) << n) - 1u; }
 constexpr int axis_shift(int vertex, int axis) {
@@ -93,10 +93,16 @@ constexpr int axis_shift(int vertex, int axis) {
 constexpr std::uint32_t vertex_offset_mask(int vertex) {
   return low_bits(cell_offset_bits_per_vertex) << (vertex * cell_offset_bits_per_vertex);
 }
-constexpr std::uint32_t long_edge_count_mask() {
-  return low_bits(long_edge_count_bits) << long_edge_count_shift;
+constexpr std::uint32_t cell_offsets_field() { return low_bits(4 * cell_offset_bits_per_vertex); }
+constexpr std::uint32_t long_edge_mask_field() {
+  return low_bits(long_edge_mask_bits) << long_edge_mask_shift;
 }
-static_assert(long_edge_count_shift + long_edge_count_bits <= 32, "cell word overflow");
+static_assert(long_edge_mask_shift + long_edge_mask_bits <= 32, "cell word overflow");
+
+/// Index (0..5) of the edge (i, j) of a cell, i != j.
+constexpr int edge_index(int i, int j) {
+  return i > j ? edge_index(j, i) : (i == 0 ? j - 1 : i + j); // 01 02 03 12 13 23 -> 0..5
+}
 
 inline Offset unpack_offset(std::uint32_t word, int vertex) {
   const std::uint32_t m = low_bits(cell_offset_bits_per_axis);
@@ -126,11 +132,15 @@ inline std::uint32_t pack_normalized(std::array<Offset, 4> o) {
   return word;
 }
 
-inline int unpack_long_edge_count(std::uint32_t word) {
-  return int((word & long_edge_count_mask()) >> long_edge_count_shift);
+constexpr int popcount6(unsigned m) {
+  return int((m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u) + ((m >> 3) & 1u) + ((m >> 4) & 1u) +
+             ((m >> 5) & 1u));
 }
-inline std::uint32_t pack_long_edge_count(std::uint32_t word, int n) {
-  return (word & ~long_edge_count_mask()) | (std::uint32_t(n) << long_edge_count_shift);
+inline unsigned unpack_long_edge_mask(std::uint32_t word) {
+  return unsigned((word & long_edge_mask_field()) >> long_edge_mask_shift);
+}
+inline std::uint32_t pack_long_edge_mask(std::uint32_t word, unsigned mask) {
+  return (word & ~long_edge_mask_field()) | (std::uint32_t(mask) << long_edge_mask_shift);
 }
 
 } // namespace internal

@@ -108,7 +108,8 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert(InputIterat
 // Inserting a point of the domain (already checked):
 //  1. empty triangulation: build the first point's lattice in the covering;
 //  2. in the covering: insert the 27 copies one by one (each: locate, conflict region, star),
-//     then let the covering policy switch to 1 sheet when no long edge is left;
+//     then let the covering policy switch to 1 sheet when no long edge is left, or when the
+//     projection is a simplicial complex (tested each time the point count doubles);
 //  3. in 1 sheet: locate, conflict region (checked when the 1-sheet guarantee does not hold:
 //     an insertion that would break the simplicial complex goes back to the covering), star.
 template <class Gt, class Tds_>
@@ -194,7 +195,13 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_in_covering(const Point& q
     last_copies_[std::size_t(copy)] = fill_hole(q, copy, v0);
   }
   last_copies_[0] = v0;
-  covering_.after_insertion(*this);
+  if (!covering_.after_insertion(*this) && number_of_vertices() >= next_projection_test_) {
+    // Amortised O(1) per point: try the simplicial-complex test (Theorem 2) each time the point
+    // count doubles, so that a set that does not meet the edge criterion soon still leaves the
+    // 27-sheeted covering early.
+    next_projection_test_ = 2 * number_of_vertices();
+    covering_.try_convert_to_1_sheet(*this);
+  }
   return v0;
 }
 
@@ -211,6 +218,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::start_cell(Cell_handle hint) cons
 template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Offset
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::frame_shift(Cell_handle c, int i, Cell_handle n) const {
+  if (((c->offset_word() | n->offset_word()) & internal::cell_offsets_field()) == 0)
+    return Offset(); // the common case: neither cell wraps around the torus
   const int iu = (i + 1) & 3;
   const int ju = n->index(c->vertex(iu));
   return internal::scale(n->offset(ju) - c->offset(iu), number_of_sheets());
@@ -277,11 +286,18 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::walk(const Point& q, Offset& kq, 
 template <class Gt, class Tds_>
 bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::in_conflict(Cell_handle c, const Point& q,
                                                                const Offset& kq) const {
-  const Offset k0 = get_offset(c, 0), k1 = get_offset(c, 1), k2 = get_offset(c, 2),
-               k3 = get_offset(c, 3);
-  return gt_.lifted_predicates().side_of_oriented_sphere_perturbed(
-             c->vertex(0)->point(), k0, c->vertex(1)->point(), k1, c->vertex(2)->point(), k2,
-             c->vertex(3)->point(), k3, q, kq) == CGAL::ON_POSITIVE_SIDE;
+  const auto& pred = gt_.lifted_predicates();
+  const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(),
+              &p2 = c->vertex(2)->point(), &p3 = c->vertex(3)->point();
+  if (kq.is_null() && covering_.copies() == 1 &&
+      (c->offset_word() & internal::cell_offsets_field()) == 0) {
+    // All five lifts are zero: straight to the kernel's filtered predicate.
+    const CGAL::Oriented_side s = typename Gt::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
+    if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_POSITIVE_SIDE;
+  }
+  return pred.side_of_oriented_sphere_perturbed(p0, get_offset(c, 0), p1, get_offset(c, 1), p2,
+                                                get_offset(c, 2), p3, get_offset(c, 3), q,
+                                                kq) == CGAL::ON_POSITIVE_SIDE;
 }
 
 // Bowyer–Watson conflict region, grown from the located cell c. With `check`, also verifies
@@ -306,13 +322,18 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::find_conflicts(Cell_handle c
     const Offset kq = conflict_lift_[n];
     for (int i = 0; i < 4; ++i) {
       const Cell_handle nb = c->neighbor(i);
-      const Offset kn = kq + frame_shift(c, i, nb);
       if (nb->tds_data().is_in_conflict()) {
-        if (check && conflict_lift_[std::size_t(nb->scratch())] != kn) ok = false;
-      } else if (nb->tds_data().is_on_boundary()) {
-        if (check && boundary_lift_[std::size_t(nb->scratch())] != kn) ok = false;
+        if (check && conflict_lift_[std::size_t(nb->scratch())] != kq + frame_shift(c, i, nb)) ok = false;
+        continue;
+      }
+      if (nb->tds_data().is_on_boundary()) {
+        if (check && boundary_lift_[std::size_t(nb->scratch())] != kq + frame_shift(c, i, nb)) ok = false;
         boundary_.push_back({c, i});
-      } else if (in_conflict(nb, q, kn)) {
+        if (!ok) break;
+        continue;
+      }
+      const Offset kn = kq + frame_shift(c, i, nb);
+      if (in_conflict(nb, q, kn)) {
         nb->tds_data().mark_in_conflict();
         nb->scratch() = std::int32_t(conflicts_.size());
         conflicts_.push_back(nb);
@@ -381,7 +402,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
     for (int j = 0; j < 4; ++j) {
       if (j == b.index) {
         w[std::size_t(j)] = v;
-        for (int a = 0; a < 3; ++a) o[std::size_t(j)][a] = (kq[a] - zeta[a]) / h[std::size_t(a)];
+        if (covering_.copies() == 1) {
+          o[std::size_t(j)] = kq;
+        } else {
+          for (int a = 0; a < 3; ++a) o[std::size_t(j)][a] = (kq[a] - zeta[a]) / h[std::size_t(a)];
+        }
       } else {
         w[std::size_t(j)] = c->vertex(j);
         o[std::size_t(j)] = c->offset(j);
@@ -389,6 +414,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
     }
     const Cell_handle nc = tds_.create_cell(w[0], w[1], w[2], w[3]);
     nc->set_offsets(o);
+    covering_.cell_created(*this, nc, c->long_edge_mask(), b.index);
     nc->set_neighbor(b.index, out);
     out->set_neighbor(out->index(c), nc);
     c->set_neighbor(b.index, nc);
@@ -431,7 +457,6 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
     tds_.delete_cell(c);
   }
   for (const Cell_handle& c : boundary_cells_) c->tds_data().clear();
-  for (const Cell_handle& nc : new_cells_) covering_.cell_created(*this, nc);
   return v;
 }
 
@@ -579,9 +604,9 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::is_valid(bool verbose) const
         return fail("a facet is not locally Delaunay");
     }
     if (covering_.mode() != internal::Covering_mode::one_sheet_guaranteed) {
-      const int nl = covering_.count_long_edges(*this, c);
-      if (nl != c->long_edge_count()) return fail("a cell's long-edge count is stale");
-      long_edges += std::size_t(nl);
+      const unsigned ml = covering_.long_edge_mask(*this, c);
+      if (ml != c->long_edge_mask()) return fail("a cell's long edges are stale");
+      long_edges += std::size_t(internal::popcount6(ml));
     }
   }
   if (long_edges != covering_.long_edge_incidences()) return fail("the long-edge total is stale");

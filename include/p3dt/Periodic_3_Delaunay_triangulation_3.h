@@ -191,12 +191,12 @@ public:
   /// {3,3,3} in the 27-sheeted covering, {1,1,1} in the 1-sheeted torus.
   Covering_sheets number_of_sheets() const { return covering_.sheets(); }
   bool is_1_cover() const { return covering_.is_1_cover(); }
-  /// True if every later insertion is guaranteed to stay in 1 sheet (no edge is longer than
-  /// c/√6, the paper's Lemma 4).
+  /// True if every later insertion is guaranteed to stay in 1 sheet (every edge is shorter than
+  /// c/√6 — the paper's Lemma 4 — or was when the triangulation switched to 1 sheet).
   bool is_1_cover_guaranteed() const {
     return covering_.mode() == internal::Covering_mode::one_sheet_guaranteed;
   }
-  /// The number of edges of the stored triangulation longer than c/√6, counted with
+  /// The number of edges of the stored triangulation of length ≥ c/√6, counted with
   /// multiplicity over their incident cells (0 once the 1-sheet guarantee holds).
   std::size_t number_of_too_long_edge_incidences() const { return covering_.long_edge_incidences(); }
 
@@ -208,8 +208,8 @@ public:
   size_type number_of_stored_cells() const { return tds_.number_of_cells(); }
   size_type number_of_stored_facets() const { return tds_.number_of_facets(); }
   size_type number_of_stored_edges() const { return tds_.number_of_edges(); }
-  /// 3 once a point is inserted, -1 when empty (as CGAL's TDS).
-  int dimension() const { return number_of_vertices() == 0 ? -1 : 3; }
+  /// 3 once a point is inserted, -2 when empty (as CGAL's).
+  int dimension() const { return tds_.dimension(); }
 
   // ---- Geometric access -----------------------------------------------------------------
 
@@ -255,6 +255,17 @@ public:
   Tetrahedron tetrahedron(const Periodic_tetrahedron& t) const {
     return Tetrahedron(point(t[0]), point(t[1]), point(t[2]), point(t[3]));
   }
+  // CGAL 5.5's names for the same constructions.
+  Segment construct_segment(const Periodic_segment& s) const { return segment(s); }
+  Triangle construct_triangle(const Periodic_triangle& t) const { return triangle(t); }
+  Tetrahedron construct_tetrahedron(const Periodic_tetrahedron& t) const { return tetrahedron(t); }
+  /// The point of a vertex, translated to its copy in the covering (v->point() itself for an
+  /// original).
+  Point point(Vertex_handle v) const { return point(periodic_point(v)); }
+  /// The offset of the copy a vertex stands for (zero for an original).
+  Offset get_offset(Vertex_handle v) const { return covering_.copy_shift_of(v->copy_index()); }
+  /// CGAL's name for original().
+  Vertex_handle get_original_vertex(Vertex_handle v) const { return original(v); }
 
   /// The representative of p in the domain, computed exactly when p is already in the closed
   /// domain (a coordinate on an upper face becomes the lower one). Otherwise p is translated by
@@ -357,15 +368,22 @@ public:
     return CGAL::filter_iterator(facets_end(), Not_canonical{this});
   }
 
-  CGAL::Iterator_range<Vertex_iterator> vertex_handles() const { return {vertices_begin(), vertices_end()}; }
-  CGAL::Iterator_range<Cell_iterator> cell_handles() const { return {cells_begin(), cells_end()}; }
+  // Ranges of handles (the iterators dereference to handles, as CGAL's *_handles() ranges).
+  using Vertex_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Vertex_iterator>>;
+  using Cell_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Cell_iterator>>;
+  using Unique_vertex_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Unique_vertex_iterator>>;
+  using Unique_cell_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Unique_cell_iterator>>;
+
+  Vertex_handles vertex_handles() const { return Vertex_handles(vertices_begin(), vertices_end()); }
+  Cell_handles cell_handles() const { return Cell_handles(cells_begin(), cells_end()); }
   CGAL::Iterator_range<Edge_iterator> edges() const { return {edges_begin(), edges_end()}; }
   CGAL::Iterator_range<Facet_iterator> facets() const { return {facets_begin(), facets_end()}; }
-  CGAL::Iterator_range<Unique_vertex_iterator> unique_vertex_handles() const {
-    return {unique_vertices_begin(), unique_vertices_end()};
+  /// Each vertex (original) and each cell of the torus once, as handles.
+  Unique_vertex_handles unique_vertex_handles() const {
+    return Unique_vertex_handles(unique_vertices_begin(), unique_vertices_end());
   }
-  CGAL::Iterator_range<Unique_cell_iterator> unique_cell_handles() const {
-    return {unique_cells_begin(), unique_cells_end()};
+  Unique_cell_handles unique_cell_handles() const {
+    return Unique_cell_handles(unique_cells_begin(), unique_cells_end());
   }
   CGAL::Iterator_range<Unique_edge_iterator> unique_edges() const {
     return {unique_edges_begin(), unique_edges_end()};
@@ -405,7 +423,7 @@ private:
   friend struct internal::Triangulation_io<Self>;
 
   size_type copies() const { return size_type(covering_.copies()); }
-  void init_tds() { tds_.set_dimension(3); }
+  void init_tds() { tds_.set_dimension(-2); } // 3 from the first point on
   void forget_hints() { last_copies_.fill(Vertex_handle()); }
   void relink_copies();
 
@@ -433,8 +451,9 @@ private:
 
   // Buffers reused by every insertion (no allocation per conflict search once warm).
   struct Boundary_facet {
-    Cell_handle cell;
-    int index;
+    Cell_handle cell; // in conflict
+    int index;        // its neighbour there is not
+    Offset query_lift; // the new point's lift in the frame of `cell`
   };
   std::vector<Cell_handle> conflicts_;
   std::vector<Offset> conflict_lift_; // the query's lift in each conflict cell's frame

@@ -19,14 +19,14 @@ namespace p3dt {
 ///
 /// The domain is an axis-aligned cube `[a, a+c)^3`; the data structures are written per axis,
 /// ready for cuboids.
-template <class K, class Off = Periodic_3_offset_3>
+template <class K>
 class Periodic_3_Delaunay_triangulation_traits_3 : public K {
 public:
   using Kernel = K;
   using FT = typename K::FT;
   using Point_3 = typename K::Point_3;
   using Iso_cuboid_3 = typename K::Iso_cuboid_3;
-  using Offset = Off;
+  using Offset = Periodic_3_offset_3;
   using Lifted_predicates = internal::Lifted_predicates<K>;
 
   /// The unit cube `[0,1)^3`.
@@ -49,6 +49,17 @@ public:
           !CGAL::is_finite(CGAL::to_double(domain.max_coord(a))) || !(c[a] > 0))
         throw std::invalid_argument(describe("p3dt: the domain must have finite bounds and a "
                                              "positive edge length",
+                                             domain));
+    }
+    // The period must be exactly max − min, or the translations p + k·c would not map the
+    // domain's faces onto each other exactly.
+    for (int a = 0; a < 3; ++a) {
+      using Exact = typename Lifted_predicates::Exact;
+      const CGAL::NT_converter<FT, Exact> to_exact;
+      if (to_exact(domain.max_coord(a)) - to_exact(domain.min_coord(a)) != to_exact(c[a]))
+        throw std::invalid_argument(describe("p3dt: the domain's edge length max - min is not "
+                                             "exactly representable; choose bounds whose "
+                                             "difference is exact (e.g. integers or dyadic)",
                                              domain));
     }
     if (c[0] != c[1] || c[0] != c[2])

@@ -15,7 +15,7 @@ namespace p3dt {
 /// Cell base of the triangulation data structure of a periodic triangulation. Adds to `Cb` one
 /// 32-bit word holding the offsets of the four vertices (which periodic representative of each
 /// vertex the cell uses, in units of the stored torus's period) and which of its six edges are
-/// long, plus a scratch integer. Use it as CGAL's `Periodic_3_triangulation_ds_cell_base_3`.
+/// long. Use it as CGAL's `Periodic_3_triangulation_ds_cell_base_3`.
 template <class Cb = CGAL::Triangulation_ds_cell_base_3<>>
 class Periodic_3_triangulation_ds_cell_base_3 : public Cb {
 public:
@@ -53,12 +53,8 @@ public:
   void set_long_edge_mask(unsigned m) { word_ = internal::pack_long_edge_mask(word_, m); }
   int long_edge_count() const { return internal::popcount6(long_edge_mask()); }
 
-  /// Scratch integer for algorithms (marks, indices); meaningless between operations.
-  std::int32_t& scratch() const { return scratch_; }
-
 private:
-  std::uint32_t word_ = 0;
-  mutable std::int32_t scratch_ = -1;
+  std::uint32_t word_ = 0; // fits the tail padding of CGAL's cell base: no size increase
 };
 
 } // namespace p3dt

@@ -42,9 +42,10 @@ public:
   std::int32_t& scratch() const { return scratch_; }
 
 private:
-  Vertex_handle original_ = Vertex_handle();
+  // The two small fields first: they fit the tail padding of CGAL's base.
   std::uint8_t copy_index_ = 0;
   mutable std::int32_t scratch_ = -1;
+  Vertex_handle original_ = Vertex_handle();
 };
 
 } // namespace p3dt

@@ -104,6 +104,13 @@ public:
   /// Theorem 2 on the projection of the stored triangulation to the 1-sheeted torus: no cell
   /// uses a vertex twice (no 1-cycle) and no two edges join the same two vertices with different
   /// relative offsets (no 2-cycle). O(E log E), no map.
+  ///
+  /// The first check is exactly the theorem's hypothesis that π embeds every simplex: if a cell
+  /// σ of DT(S^c) held two points x and x + t (t a nonzero lattice vector), then σ and its
+  /// translate σ + t, both Delaunay cells, would meet in a common face τ (DT(S^c) is a
+  /// simplicial complex, Lemma 1); τ and τ − t would both be faces of σ, so σ would have two
+  /// vertices v and v − t — the same original twice. Conversely, distinct originals make π
+  /// injective on σ, hence a homeomorphism onto its image.
   bool projection_is_simplicial_complex(const Tr& tr) const {
     struct Edge_key {
       std::uintptr_t u, w;

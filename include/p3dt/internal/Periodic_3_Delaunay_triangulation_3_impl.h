@@ -90,7 +90,8 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert(InputIterat
     std::iota(order.begin(), order.end(), std::size_t(0));
     using Pmap = typename CGAL::Pointer_property_map<Point>::const_type;
     CGAL::spatial_sort(order.begin(), order.end(),
-                       CGAL::Spatial_sort_traits_adapter_3<K, Pmap>(CGAL::make_property_map(points)));
+                       CGAL::Spatial_sort_traits_adapter_3<K, Pmap>(
+                           CGAL::make_property_map(static_cast<const std::vector<Point>&>(points))));
     for (std::size_t i : order) {
       const Vertex_handle v = insert_checked(points[i], hint);
       v->info() = infos[i];
@@ -139,7 +140,10 @@ typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_first(const Point& q) {
   const internal::Sheets h = number_of_sheets();
   const int n = covering_.copies();
-  const auto cube = internal::perturbed_cube_triangulation(gt_.lifted_predicates(), q);
+  // The cut of a lattice cube depends only on the perturbation order of its corners (the same
+  // for every point and every edge length): computed once, with exact predicates, then reused.
+  static const std::vector<std::array<int, 4>> cube = internal::perturbed_cube_triangulation(
+      typename Gt::Lifted_predicates(), Point(0, 0, 0));
   std::vector<Vertex_handle> copies_of_q(static_cast<std::size_t>(n));
   for (int t = 0; t < n; ++t) {
     copies_of_q[std::size_t(t)] = tds_.create_vertex();
@@ -148,6 +152,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_first(const Point& q) {
     if (t != 0) copies_of_q[std::size_t(t)]->set_original_link(copies_of_q[0]);
   }
   // Every lattice cube of the covering is cut like the reference cube.
+  tds_.set_dimension(3);
   std::vector<Cell_handle> cells;
   for (int b = 0; b < n; ++b) {
     const Offset base = covering_.copy_shift_of(b);
@@ -312,49 +317,50 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::find_conflicts(Cell_handle c
   boundary_cells_.clear();
   boundary_lift_.clear();
   boundary_.clear();
+  // The recorded lift of a cell already reached; only the checked mode asks, and a conflict
+  // region has a few dozen cells, so a linear search beats a per-cell index field.
+  auto recorded = [](const std::vector<Cell_handle>& cells, const std::vector<Offset>& lifts,
+                     Cell_handle c) {
+    return lifts[std::size_t(std::find(cells.begin(), cells.end(), c) - cells.begin())];
+  };
   c0->tds_data().mark_in_conflict();
-  c0->scratch() = 0;
   conflicts_.push_back(c0);
   conflict_lift_.push_back(kq0);
   bool ok = true;
   for (std::size_t n = 0; n < conflicts_.size() && ok; ++n) {
     const Cell_handle c = conflicts_[n];
     const Offset kq = conflict_lift_[n];
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < 4 && ok; ++i) {
       const Cell_handle nb = c->neighbor(i);
       if (nb->tds_data().is_in_conflict()) {
-        if (check && conflict_lift_[std::size_t(nb->scratch())] != kq + frame_shift(c, i, nb)) ok = false;
+        if (check && recorded(conflicts_, conflict_lift_, nb) != kq + frame_shift(c, i, nb)) ok = false;
         continue;
       }
       if (nb->tds_data().is_on_boundary()) {
-        if (check && boundary_lift_[std::size_t(nb->scratch())] != kq + frame_shift(c, i, nb)) ok = false;
-        boundary_.push_back({c, i});
-        if (!ok) break;
+        if (check && recorded(boundary_cells_, boundary_lift_, nb) != kq + frame_shift(c, i, nb))
+          ok = false;
+        boundary_.push_back({c, i, kq});
         continue;
       }
       const Offset kn = kq + frame_shift(c, i, nb);
       if (in_conflict(nb, q, kn)) {
         nb->tds_data().mark_in_conflict();
-        nb->scratch() = std::int32_t(conflicts_.size());
         conflicts_.push_back(nb);
         conflict_lift_.push_back(kn);
       } else {
         nb->tds_data().mark_on_boundary();
-        nb->scratch() = std::int32_t(boundary_cells_.size());
         boundary_cells_.push_back(nb);
         boundary_lift_.push_back(kn);
-        boundary_.push_back({c, i});
+        boundary_.push_back({c, i, kq});
       }
-      if (!ok) break;
     }
   }
   if (ok && check) {
     for (const Boundary_facet& b : boundary_) {
-      const Offset kq = conflict_lift_[std::size_t(b.cell->scratch())];
       for (int j = 0; j < 4 && ok; ++j) {
         if (j == b.index) continue;
         const Vertex_handle u = b.cell->vertex(j);
-        const Offset rel = get_offset(b.cell, j) - kq;
+        const Offset rel = get_offset(b.cell, j) - b.query_lift;
         if (u->scratch() < 0) {
           u->scratch() = std::int32_t(marked_vertices_.size());
           marked_vertices_.push_back(u);
@@ -396,7 +402,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
   new_cells_.clear();
   for (const Boundary_facet& b : boundary_) {
     const Cell_handle c = b.cell, out = c->neighbor(b.index);
-    const Offset kq = conflict_lift_[std::size_t(c->scratch())];
+    const Offset& kq = b.query_lift;
     std::array<Offset, 4> o;
     std::array<Vertex_handle, 4> w;
     for (int j = 0; j < 4; ++j) {

@@ -1,0 +1,60 @@
+# The benchmark: p3dt against CGAL's periodic and R^3 Delaunay triangulations.
+# Built with the project's build type (Release, i.e. -O3 -DNDEBUG, by default).
+#
+#   cmake --preset default && cmake --build --preset default --target p3dt_benchmark
+#   cd build/default && ./benchmark/p3dt_benchmark --help
+
+add_executable(p3dt_benchmark p3dt_benchmark.cpp)
+target_link_libraries(p3dt_benchmark PRIVATE p3dt::p3dt)
+target_compile_options(p3dt_benchmark PRIVATE -Wall -Wextra)
+
+# What the report prints about the build: compiler, build type and the flags of this target.
+set(P3DT_BENCH_CONFIG_FLAGS "")
+foreach(config Release Debug RelWithDebInfo MinSizeRel)
+  string(TOUPPER "${config}" config_upper)
+  string(APPEND P3DT_BENCH_CONFIG_FLAGS "$<$<CONFIG:${config}>:${CMAKE_CXX_FLAGS_${config_upper}}>")
+endforeach()
+get_target_property(P3DT_BENCH_CGAL_OPTIONS CGAL::CGAL INTERFACE_COMPILE_OPTIONS)
+if(NOT P3DT_BENCH_CGAL_OPTIONS)
+  set(P3DT_BENCH_CGAL_OPTIONS "")
+endif()
+list(JOIN P3DT_BENCH_CGAL_OPTIONS " " P3DT_BENCH_CGAL_OPTIONS)
+# The p3dt revision measured (at configure time): the git commit, "+ local changes" when
+# include/ differs from it. P3DT_BENCH_REVISION=... overrides it (e.g. for a source export).
+set(P3DT_BENCH_REVISION "" CACHE STRING "p3dt revision the benchmark report names (empty: ask git)")
+set(P3DT_BENCH_REVISION_TEXT "${P3DT_BENCH_REVISION}")
+if(NOT P3DT_BENCH_REVISION_TEXT)
+  set(P3DT_BENCH_REVISION_TEXT "unknown")
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      OUTPUT_VARIABLE P3DT_BENCH_GIT_HEAD OUTPUT_STRIP_TRAILING_WHITESPACE
+      RESULT_VARIABLE P3DT_BENCH_GIT_RESULT ERROR_QUIET)
+    if(P3DT_BENCH_GIT_RESULT EQUAL 0)
+      execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain -- include
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+        OUTPUT_VARIABLE P3DT_BENCH_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      set(P3DT_BENCH_REVISION_TEXT "${P3DT_BENCH_GIT_HEAD}")
+      if(P3DT_BENCH_GIT_DIRTY)
+        string(APPEND P3DT_BENCH_REVISION_TEXT " + local changes in include/")
+      endif()
+    endif()
+  endif()
+endif()
+
+target_compile_definitions(p3dt_benchmark PRIVATE
+  "P3DT_BENCH_REVISION=\"p3dt ${PROJECT_VERSION}, ${P3DT_BENCH_REVISION_TEXT}\""
+  "P3DT_BENCH_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\""
+  "P3DT_BENCH_BUILD_TYPE=\"$<CONFIG>\""
+  "P3DT_BENCH_FLAGS=\"${CMAKE_CXX_FLAGS} ${P3DT_BENCH_CONFIG_FLAGS} -std=c++17 ${P3DT_BENCH_CGAL_OPTIONS}\"")
+
+# Smoke test for CI: every mode at a tiny size; it must run and print its report. No speed
+# assertion: it fails only if a run fails or the periodic codes disagree on the cell count.
+add_test(NAME benchmark_smoke
+  COMMAND p3dt_benchmark --sizes 1000 --repeats 1 --sets uniform,clustered,cosmo,box500
+          --one-by-one --one-by-one-sizes 1000
+          --small --small-sizes 1,10,100 --small-target-ms 5 --small-batches 2
+          --csv ${CMAKE_CURRENT_BINARY_DIR}/benchmark_smoke.csv
+          --markdown ${CMAKE_CURRENT_BINARY_DIR}/benchmark_smoke.md)
+set_tests_properties(benchmark_smoke PROPERTIES TIMEOUT 600 LABELS benchmark)

@@ -11,6 +11,7 @@
 #include <p3dt/internal/Initial_lattice.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Tds_gluing.h>
+#include <p3dt/internal/Vertex_grid.h>
 
 #include <CGAL/Default.h>
 #include <CGAL/Iterator_range.h>
@@ -150,8 +151,10 @@ public:
   }
 
   Periodic_3_Delaunay_triangulation_3(const Periodic_3_Delaunay_triangulation_3& other)
-      : gt_(other.gt_), tds_(other.tds_), covering_(other.covering_) {
+      : gt_(other.gt_), tds_(other.tds_), covering_(other.covering_),
+        next_projection_test_(other.next_projection_test_) {
     relink_copies();
+    refill_grid();
   }
   Periodic_3_Delaunay_triangulation_3& operator=(Periodic_3_Delaunay_triangulation_3 other) {
     swap(other);
@@ -163,6 +166,7 @@ public:
     tds_.swap(other.tds_);
     std::swap(covering_, other.covering_);
     std::swap(next_projection_test_, other.next_projection_test_);
+    std::swap(grid_, other.grid_);
     forget_hints();
     other.forget_hints();
   }
@@ -186,6 +190,7 @@ public:
     if (number_of_vertices() != 0)
       throw std::logic_error("p3dt: set_domain() needs an empty triangulation");
     gt_.set_domain(d);
+    init_tds();
   }
 
   /// {3,3,3} in the 27-sheeted covering, {1,1,1} in the 1-sheeted torus.
@@ -423,12 +428,29 @@ private:
   friend struct internal::Triangulation_io<Self>;
 
   size_type copies() const { return size_type(covering_.copies()); }
-  void init_tds() { tds_.set_dimension(-2); } // 3 from the first point on
+  void init_tds() {
+    tds_.set_dimension(-2); // 3 from the first point on
+    reset_grid();
+  }
+  void reset_grid() {
+    grid_.clear();
+    std::array<double, 3> lo, c;
+    for (int a = 0; a < 3; ++a) {
+      lo[std::size_t(a)] = CGAL::to_double(domain().min_coord(a));
+      c[std::size_t(a)] = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
+    }
+    grid_.set_domain(lo, c);
+  }
   void forget_hints() { last_copies_.fill(Vertex_handle()); }
+  void refill_grid() {
+    reset_grid();
+    grid_.reserve_for(number_of_vertices(), tds_.vertices_begin(), tds_.vertices_end());
+  }
   void relink_copies();
 
   Point checked_point(const Point& p, std::size_t index_in_range) const;
   Vertex_handle insert_checked(const Point& q, Cell_handle hint);
+  Vertex_handle insert_located(const Point& q, Cell_handle hint);
   Vertex_handle insert_first(const Point& q);
   Vertex_handle insert_in_covering(const Point& q, Cell_handle hint);
   Vertex_handle insert_copy(const Point& q, int copy, Vertex_handle original, Cell_handle start);
@@ -448,6 +470,7 @@ private:
   internal::Covering_space<Self> covering_;
   size_type next_projection_test_ = 2;
   std::array<Vertex_handle, 27> last_copies_{}; // hints: the copies of the last point
+  internal::Vertex_grid<Vertex_handle> grid_;    // hints for calls without one
 
   // Buffers reused by every insertion (no allocation per conflict search once warm).
   struct Boundary_facet {

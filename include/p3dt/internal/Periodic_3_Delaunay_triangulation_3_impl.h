@@ -116,7 +116,23 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert(InputIterat
 template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_checked(const Point& q, Cell_handle hint) {
+  const size_type n = number_of_vertices();
+  const Vertex_handle v = insert_located(q, hint);
+  if (number_of_vertices() != n) {
+    grid_.reserve_for(n + 1, tds_.vertices_begin(), tds_.vertices_end());
+    grid_.note(q, v);
+  }
+  return v;
+}
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_located(const Point& q, Cell_handle hint) {
   if (number_of_vertices() == 0) return insert_first(q);
+  if (hint == Cell_handle()) {
+    const Vertex_handle near = grid_.near(q);
+    if (near != Vertex_handle()) hint = near->cell();
+  }
   if (!is_1_cover()) return insert_in_covering(q, hint);
 
   Cell_handle start = start_cell(hint);
@@ -180,7 +196,7 @@ template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_in_covering(const Point& q, Cell_handle hint) {
   // Copy 0 first: it tells whether q is already there.
-  Cell_handle start = last_copies_[0] != Vertex_handle() ? last_copies_[0]->cell() : start_cell(hint);
+  Cell_handle start = hint != Cell_handle() ? hint : start_cell(hint);
   Offset kq = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
   Locate_type lt;
   int li, lj;
@@ -479,7 +495,10 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::locate(const Point& p, Offset& lo
     return Cell_handle();
   }
   const Point q = checked_point(p, std::size_t(-1));
-  if (start == Cell_handle()) start = tds_.cells_begin();
+  if (start == Cell_handle()) {
+    const Vertex_handle near = grid_.near(q);
+    start = near != Vertex_handle() ? near->cell() : tds_.cells_begin();
+  }
   lo = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
   return walk(q, lo, start, lt, li, lj);
 }

@@ -140,6 +140,7 @@ struct Triangulation_io {
       t.covering_.set_state(Covering_mode::one_sheet_guaranteed, h);
     }
     if (!t.is_valid()) bad("the cells are not a valid periodic Delaunay triangulation");
+    t.refill_grid();
     target.swap(t);
   }
 };

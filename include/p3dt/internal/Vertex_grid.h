@@ -1,0 +1,84 @@
+// p3dt — periodic Delaunay triangulations of the 3D flat torus.
+// SPDX-License-Identifier: MIT
+//
+// Where to start a walk when the caller gives no hint: a regular grid over the domain whose
+// buckets each remember a vertex inserted there. A walk from that vertex is short, so one-by-one
+// insertion in random order and point location cost O(1) walking steps on reasonable inputs
+// without a Delaunay hierarchy. The grid is a contiguous array (no map), grows by rebuilding
+// when the number of vertices quadruples, and only ever holds original vertices, which no
+// switch between the covering and the 1-sheeted torus invalidates.
+#ifndef P3DT_INTERNAL_VERTEX_GRID_H
+#define P3DT_INTERNAL_VERTEX_GRID_H
+
+#include <CGAL/number_utils.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace p3dt {
+namespace internal {
+
+template <class Vertex_handle>
+class Vertex_grid {
+public:
+  void clear() {
+    buckets_.clear();
+    per_axis_ = 0;
+  }
+
+  /// Sets the domain's lower corner and edge lengths (the grid keeps its size).
+  void set_domain(const std::array<double, 3>& lo, const std::array<double, 3>& c) {
+    lo_ = lo;
+    c_ = c;
+  }
+
+  /// Grows the grid for n vertices if it has fewer than n/8 buckets, refilling it from
+  /// [first, last) (the original vertices). Amortised O(1) per insertion.
+  template <class VertexIt>
+  void reserve_for(std::size_t n, VertexIt first, VertexIt last) {
+    if (per_axis_ != 0 && buckets_.size() * 32 >= n) return;
+    const double target = std::cbrt(double(n) / 4.0);
+    per_axis_ = std::max(1, std::min(512, int(target)));
+    buckets_.assign(std::size_t(per_axis_) * std::size_t(per_axis_) * std::size_t(per_axis_),
+                    Vertex_handle());
+    for (; first != last; ++first)
+      if (first->copy_index() == 0) note(first->point(), first);
+  }
+
+  template <class Point>
+  void note(const Point& p, Vertex_handle v) {
+    if (per_axis_ != 0) buckets_[bucket(p)] = v;
+  }
+
+  /// A vertex inserted near p, or a null handle.
+  template <class Point>
+  Vertex_handle near(const Point& p) const {
+    return per_axis_ == 0 ? Vertex_handle() : buckets_[bucket(p)];
+  }
+
+private:
+  template <class Point>
+  std::size_t bucket(const Point& p) const {
+    std::size_t index = 0;
+    for (int a = 2; a >= 0; --a) {
+      const double t = (CGAL::to_double(p[a]) - lo_[std::size_t(a)]) / c_[std::size_t(a)];
+      int i = int(t * per_axis_);
+      i = std::max(0, std::min(per_axis_ - 1, i)); // rounding may push a point to the edge
+      index = index * std::size_t(per_axis_) + std::size_t(i);
+    }
+    return index;
+  }
+
+  std::vector<Vertex_handle> buckets_;
+  int per_axis_ = 0;
+  std::array<double, 3> lo_{{0, 0, 0}};
+  std::array<double, 3> c_{{1, 1, 1}};
+};
+
+} // namespace internal
+} // namespace p3dt
+
+#endif // P3DT_INTERNAL_VERTEX_GRID_H

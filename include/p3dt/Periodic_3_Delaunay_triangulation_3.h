@@ -486,6 +486,14 @@ private:
   std::vector<Cell_handle> new_cells_;
   std::vector<Vertex_handle> marked_vertices_;
   std::vector<Offset> vertex_lift_;
+  struct Edge_slot {
+    std::uint32_t stamp = 0;
+    int index = 0;
+    Cell_handle cell;
+  };
+  std::vector<Vertex_handle> hole_vertices_; // the boundary vertices of the current hole
+  std::vector<Edge_slot> edge_slots_;        // their edges, stamped by insertion
+  std::uint32_t edge_stamp_ = 0;
 };
 
 /// Writes the domain, the covering state, the points and the cells with their offsets.

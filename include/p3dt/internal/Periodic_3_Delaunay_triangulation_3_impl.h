@@ -401,9 +401,8 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::clear_conflict_marks() {
 }
 
 // Replaces the conflict region by the star of the new vertex. Each boundary facet (c, i) gets
-// a new cell, c's vertex i replaced by the new one; the slot c->neighbor(i) of the doomed cell
-// c then records the new cell, which lets each new cell find its neighbours by turning around
-// the edges of the hole's boundary inside the region.
+// a new cell: c with its vertex i replaced by the new one, with c's offsets and the new
+// vertex's offset taken from the query's lift in c's frame.
 template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int copy,
@@ -439,41 +438,58 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
     covering_.cell_created(*this, nc, c->long_edge_mask(), b.index);
     nc->set_neighbor(b.index, out);
     out->set_neighbor(out->index(c), nc);
-    c->set_neighbor(b.index, nc);
     new_cells_.push_back(nc);
   }
+  // Link the new cells to each other. Around the new vertex, two new cells meet along each
+  // edge (a, b) of the hole's boundary, whose boundary is a sphere. Numbering the boundary
+  // vertices locally (in their scratch field) makes the edge a key into a small table: no
+  // walk through the old cells, no map.
+  v->set_cell(new_cells_.front());
+  hole_vertices_.clear();
   for (std::size_t n = 0; n < new_cells_.size(); ++n) {
-    const Cell_handle nc = new_cells_[n], c = boundary_[n].cell;
-    const int i = boundary_[n].index;
+    const Cell_handle nc = new_cells_[n];
     for (int j = 0; j < 4; ++j) {
-      if (j == i || nc->neighbor(j) != Cell_handle()) continue;
-      // Turn around the edge (a, b) of the hole's boundary shared by facets i and j of nc.
-      int ia = 0;
-      while (ia == i || ia == j) ++ia;
-      const int ib = 6 - i - j - ia;
-      const Vertex_handle a = c->vertex(ia), bv = c->vertex(ib);
-      Vertex_handle z = c->vertex(i); // third vertex of the facet being crossed
-      Cell_handle cur = c;
-      int k = j;
-      for (;;) {
-        const Cell_handle nxt = cur->neighbor(k);
-        if (!nxt->tds_data().is_in_conflict()) { // the new cell on boundary facet (cur, k)
-          const int m = cur->index(z);
-          nc->set_neighbor(j, nxt);
-          nxt->set_neighbor(m, nc);
-          break;
-        }
-        const int kz = nxt->index(z);
-        const int y = 6 - kz - nxt->index(a) - nxt->index(bv);
-        z = nxt->vertex(y);
-        cur = nxt;
-        k = kz;
+      if (j == boundary_[n].index) continue;
+      const Vertex_handle u = nc->vertex(j);
+      u->set_cell(nc);
+      if (u->scratch() < 0) {
+        u->scratch() = std::int32_t(hole_vertices_.size());
+        hole_vertices_.push_back(u);
       }
     }
   }
-  v->set_cell(new_cells_.front());
-  for (const Cell_handle& nc : new_cells_)
-    for (int j = 0; j < 4; ++j) nc->vertex(j)->set_cell(nc);
+  const std::size_t nh = hole_vertices_.size();
+  if (edge_slots_.size() < nh * nh) {
+    edge_slots_.assign(nh * nh * 2, Edge_slot());
+    edge_stamp_ = 0;
+  }
+  if (++edge_stamp_ == 0) { // the stamp wrapped: clear once every 2^32 insertions
+    for (Edge_slot& e : edge_slots_) e.stamp = 0;
+    edge_stamp_ = 1;
+  }
+  for (std::size_t n = 0; n < new_cells_.size(); ++n) {
+    const Cell_handle nc = new_cells_[n];
+    const int i = boundary_[n].index;
+    for (int j = 0; j < 4; ++j) {
+      if (j == i) continue;
+      // The facet opposite j holds v and the edge (a, b) of the two remaining vertices.
+      int ia = 0;
+      while (ia == i || ia == j) ++ia;
+      const int ib = 6 - i - j - ia;
+      std::size_t ka = std::size_t(nc->vertex(ia)->scratch()), kb = std::size_t(nc->vertex(ib)->scratch());
+      if (ka > kb) std::swap(ka, kb);
+      Edge_slot& e = edge_slots_[ka * nh + kb];
+      if (e.stamp != edge_stamp_) {
+        e.stamp = edge_stamp_;
+        e.cell = nc;
+        e.index = j;
+      } else {
+        nc->set_neighbor(j, e.cell);
+        e.cell->set_neighbor(e.index, nc);
+      }
+    }
+  }
+  for (const Vertex_handle& u : hole_vertices_) u->scratch() = -1;
   for (const Cell_handle& c : conflicts_) {
     covering_.cell_deleted(c);
     tds_.delete_cell(c);

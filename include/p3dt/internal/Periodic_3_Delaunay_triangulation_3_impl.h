@@ -266,15 +266,22 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::walk(const Point& q, Offset& kq, 
     const int i0 = int(rnd >> 16) & 3;
     int zeros = 0, zero_at[4] = {-1, -1, -1, -1};
     bool moved = false;
+    // All lifts zero (an interior cell of the 1-sheeted torus): the kernel's filtered
+    // predicate on the points themselves.
+    const bool flat = kq.is_null() && k[0].is_null() && k[1].is_null() && k[2].is_null() && k[3].is_null();
     for (int t = 0; t < 4; ++t) {
       const int i = (i0 + t) & 3;
       if (i == came_from) continue;
       std::array<const Point*, 4> pp = p;
-      std::array<Offset, 4> kk = k;
       pp[std::size_t(i)] = &q;
-      kk[std::size_t(i)] = kq;
-      const CGAL::Orientation o =
-          pred.orientation(*pp[0], kk[0], *pp[1], kk[1], *pp[2], kk[2], *pp[3], kk[3]);
+      CGAL::Orientation o;
+      if (flat) {
+        o = typename Gt::Kernel().orientation_3_object()(*pp[0], *pp[1], *pp[2], *pp[3]);
+      } else {
+        std::array<Offset, 4> kk = k;
+        kk[std::size_t(i)] = kq;
+        o = pred.orientation(*pp[0], kk[0], *pp[1], kk[1], *pp[2], kk[2], *pp[3], kk[3]);
+      }
       if (o == CGAL::NEGATIVE) {
         const Cell_handle n = c->neighbor(i);
         kq += frame_shift(c, i, n);

@@ -68,6 +68,10 @@ public:
     if (k0 == k1 && k0 == k2 && k0 == k3) return K().orientation_3_object()(p0, p1, p2, p3);
     const std::array<const Point*, 4> p = {&p0, &p1, &p2, &p3};
     const std::array<Offset, 4> k = {Offset(), k1 - k0, k2 - k0, k3 - k0};
+    if constexpr (std::is_same_v<FT, double>) {
+      const int s = semi_static_orientation(p, k);
+      if (s != 0) return CGAL::Orientation(s);
+    }
     return evaluate(p, k, [](const auto& x) {
       return CGAL::orientationC3(x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0],
                                  x[2][1], x[2][2], x[3][0], x[3][1], x[3][2]);
@@ -84,6 +88,10 @@ public:
       return K().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
     const std::array<const Point*, 5> p = {&p0, &p1, &p2, &p3, &q};
     const std::array<Offset, 5> k = {Offset(), k1 - k0, k2 - k0, k3 - k0, kq - k0};
+    if constexpr (std::is_same_v<FT, double>) {
+      const int s = semi_static_side_of_oriented_sphere(p, k);
+      if (s != 0) return CGAL::Oriented_side(s);
+    }
     return evaluate(p, k, [](const auto& x) {
       return CGAL::side_of_oriented_sphereC3(x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2],
                                              x[2][0], x[2][1], x[2][2], x[3][0], x[3][1], x[3][2],
@@ -183,6 +191,86 @@ public:
   }
 
 private:
+  // ---- Semi-static filters for lifts that differ (double coordinates only) ----------------
+  //
+  // With u = 2^-53, a difference of lifted points d = (p_i − p_j) + (k_i − k_j)·c costs three
+  // roundings, so the computed d̃ is within e = 2.0001·u·(|p_i − p_j| + |(k_i − k_j)·c|) of
+  // the exact d (each rounding errs by at most u times its result, and the result of the last
+  // one is at most the sum of the two magnitudes). With D ≥ |d̃| and E ≥ e over all entries:
+  //  * orientation = det(d1, d2, d3). Each of the 6 products of its expansion moves by at most
+  //    (D+E)^3 − D^3 when the entries move by E, and evaluating it in double errs by at most
+  //    16·u·D^3 (a generous count of the roundings of a 3×3 cofactor expansion);
+  //  * in-sphere = the 4×4 determinant of rows (d, |d|²), d relative to the query, in CGAL's row
+  //    order. With W ≥ |d̃|² and Ew bounding the error of the last column (perturbation
+  //    3(2DE + E²) plus 4u·W for its own roundings), each of the 24 products moves by at most
+  //    (D+E)^3(W+Ew) − D^3·W, and the evaluation errs by at most 12·u·24·D^3·W.
+  // The bound itself is computed with a few roundings, covered by a final factor (1 + 16u).
+  // Outside [1e-60, 1e60] for D no filter is tried (no underflow or overflow in the bound).
+  // Returns the certain sign, or 0 for "undecided" (then intervals, then exact arithmetic).
+  static constexpr double unit_roundoff = 1.0 / 9007199254740992.0; // 2^-53
+
+  template <std::size_t N>
+  int lifted_differences(const std::array<const Point*, N>& p, const std::array<Offset, N>& k,
+                         std::size_t ref, std::array<std::array<double, 3>, N>& d, double& D,
+                         double& E) const {
+    D = 0;
+    E = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      if (i == ref) continue;
+      for (int a = 0; a < 3; ++a) {
+        const double t1 = (*p[i])[a] - (*p[ref])[a];
+        const double t2 = double(k[i][a] - k[ref][a]) * c_[std::size_t(a)];
+        const double v = t1 + t2;
+        d[i][std::size_t(a)] = v;
+        D = std::max(D, std::fabs(v));
+        E = std::max(E, 2.0001 * unit_roundoff * (std::fabs(t1) + std::fabs(t2)));
+      }
+    }
+    return (D > 1e-60 && D < 1e60) ? 1 : 0;
+  }
+
+  static double det3(const std::array<double, 3>& a, const std::array<double, 3>& b,
+                     const std::array<double, 3>& c) {
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+           a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  static int sign_if_above(double value, double bound) {
+    bound *= 1.0 + 16 * unit_roundoff;
+    return value > bound ? 1 : (value < -bound ? -1 : 0);
+  }
+
+  int semi_static_orientation(const std::array<const Point*, 4>& p,
+                              const std::array<Offset, 4>& k) const {
+    std::array<std::array<double, 3>, 4> d;
+    double D, E;
+    if (!lifted_differences(p, k, 0, d, D, E)) return 0;
+    const double det = det3(d[1], d[2], d[3]);
+    const double bound = 16 * unit_roundoff * D * D * D + 6 * ((D + E) * (D + E) * (D + E) - D * D * D);
+    return sign_if_above(det, bound);
+  }
+
+  int semi_static_side_of_oriented_sphere(const std::array<const Point*, 5>& p,
+                                          const std::array<Offset, 5>& k) const {
+    std::array<std::array<double, 3>, 5> d;
+    double D, E;
+    if (!lifted_differences(p, k, 4, d, D, E)) return 0; // relative to the query, as CGAL
+    // CGAL's row order: p0, p2, p1, p3.
+    const std::array<const std::array<double, 3>*, 4> r = {&d[0], &d[2], &d[1], &d[3]};
+    double w[4];
+    for (int i = 0; i < 4; ++i) {
+      const auto& v = *r[std::size_t(i)];
+      w[i] = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    }
+    // Expansion along the last column: det = −w0·M0 + w1·M1 − w2·M2 + w3·M3.
+    const double det = -w[0] * det3(*r[1], *r[2], *r[3]) + w[1] * det3(*r[0], *r[2], *r[3]) -
+                       w[2] * det3(*r[0], *r[1], *r[3]) + w[3] * det3(*r[0], *r[1], *r[2]);
+    const double W = 3 * D * D;
+    const double Ew = 3 * (2 * D * E + E * E) + 4 * unit_roundoff * W;
+    const double DE3 = (D + E) * (D + E) * (D + E);
+    const double bound = 12 * unit_roundoff * 24 * D * D * D * W + 24 * (DE3 * (W + Ew) - D * D * D * W);
+    return sign_if_above(det, bound);
+  }
+
   template <class NT, std::size_t N>
   static std::array<std::array<NT, 3>, N> lifted(const std::array<const Point*, N>& p,
                                                  const std::array<Offset, N>& k,

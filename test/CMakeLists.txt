@@ -1,4 +1,7 @@
 find_package(GTest REQUIRED)
+# adversarial.cpp runs queries from several std::threads (GTest brings Threads along too, but
+# the tests should not depend on that).
+find_package(Threads REQUIRED)
 include(GoogleTest)
 
 # ---------------------------------------------------------------------------
@@ -9,7 +12,7 @@ file(GLOB P3DT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 
 if(P3DT_TEST_SOURCES)
   add_executable(p3dt_tests ${P3DT_TEST_SOURCES})
-  target_link_libraries(p3dt_tests PRIVATE p3dt::p3dt GTest::gtest_main)
+  target_link_libraries(p3dt_tests PRIVATE p3dt::p3dt GTest::gtest_main Threads::Threads)
   # Lets tests write #include "support/oracle.h".
   target_include_directories(p3dt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(p3dt_tests PRIVATE -Wall -Wextra)

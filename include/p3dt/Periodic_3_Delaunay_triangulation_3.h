@@ -114,10 +114,12 @@ private:
   // canonical translate of their class (in the covering, 26 of each 27).
   struct Not_original {
     bool operator()(const Vertex_iterator& v) const { return v->copy_index() != 0; }
+    bool operator()(const CGAL::Prevent_deref<Vertex_iterator>& v) const { return (*v)->copy_index() != 0; }
   };
   struct Not_canonical {
     const Self* t = nullptr;
     bool operator()(const Cell_iterator& c) const { return !t->is_canonical(c); }
+    bool operator()(const CGAL::Prevent_deref<Cell_iterator>& c) const { return !t->is_canonical(*c); }
     bool operator()(const Edge_iterator& e) const { return !t->is_canonical(*e); }
     bool operator()(const Facet_iterator& f) const { return !t->is_canonical(*f); }
   };
@@ -376,8 +378,12 @@ public:
   // Ranges of handles (the iterators dereference to handles, as CGAL's *_handles() ranges).
   using Vertex_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Vertex_iterator>>;
   using Cell_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Cell_iterator>>;
-  using Unique_vertex_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Unique_vertex_iterator>>;
-  using Unique_cell_handles = CGAL::Iterator_range<CGAL::Prevent_deref<Unique_cell_iterator>>;
+  using Unique_vertex_handle_iterator =
+      CGAL::Filter_iterator<CGAL::Prevent_deref<Vertex_iterator>, Not_original>;
+  using Unique_cell_handle_iterator =
+      CGAL::Filter_iterator<CGAL::Prevent_deref<Cell_iterator>, Not_canonical>;
+  using Unique_vertex_handles = CGAL::Iterator_range<Unique_vertex_handle_iterator>;
+  using Unique_cell_handles = CGAL::Iterator_range<Unique_cell_handle_iterator>;
 
   Vertex_handles vertex_handles() const { return Vertex_handles(vertices_begin(), vertices_end()); }
   Cell_handles cell_handles() const { return Cell_handles(cells_begin(), cells_end()); }
@@ -385,10 +391,14 @@ public:
   CGAL::Iterator_range<Facet_iterator> facets() const { return {facets_begin(), facets_end()}; }
   /// Each vertex (original) and each cell of the torus once, as handles.
   Unique_vertex_handles unique_vertex_handles() const {
-    return Unique_vertex_handles(unique_vertices_begin(), unique_vertices_end());
+    using P = CGAL::Prevent_deref<Vertex_iterator>;
+    return Unique_vertex_handles(CGAL::filter_iterator(P(vertices_end()), Not_original(), P(vertices_begin())),
+                                 CGAL::filter_iterator(P(vertices_end()), Not_original()));
   }
   Unique_cell_handles unique_cell_handles() const {
-    return Unique_cell_handles(unique_cells_begin(), unique_cells_end());
+    using P = CGAL::Prevent_deref<Cell_iterator>;
+    return Unique_cell_handles(CGAL::filter_iterator(P(cells_end()), Not_canonical{this}, P(cells_begin())),
+                               CGAL::filter_iterator(P(cells_end()), Not_canonical{this}));
   }
   CGAL::Iterator_range<Unique_edge_iterator> unique_edges() const {
     return {unique_edges_begin(), unique_edges_end()};

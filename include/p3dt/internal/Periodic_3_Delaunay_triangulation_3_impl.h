@@ -608,7 +608,12 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::is_valid(bool verbose) const
   };
   if (tds_.number_of_vertices() == 0)
     return tds_.number_of_cells() == 0 ? true : fail("cells without vertices");
-  if (!tds_.is_valid(verbose)) return fail("the data structure is invalid");
+  if (tds_.dimension() != 3) return fail("vertices but no 3-dimensional data structure");
+  try {
+    if (!tds_.is_valid(verbose)) return fail("the data structure is invalid");
+  } catch (const CGAL::Failure_exception&) { // CGAL's checks assert in debug builds
+    return fail("the data structure is invalid");
+  }
   const internal::Sheets h = number_of_sheets();
   const auto& pred = gt_.lifted_predicates();
 

@@ -5,7 +5,8 @@
 // round-trip exactly):
 //   p3dt-periodic-3-delaunay 1
 //   xmin ymin zmin xmax ymax zmax
-//   hx hy hz mode                      (sheets; mode 0 covering, 1 checked, 2 guaranteed)
+//   hx hy hz mode                      (sheets; mode 0 covering, 1 checked, 2 guaranteed;
+//                                       a guaranteed one with long edges reads as checked)
 //   V, then V lines:  x y z copy original   (original: -1, or the index of copy 0)
 //   C, then C lines:  v0 v1 v2 v3  o0 o1 o2 o3 (each offset: 3 integers, period units)
 // Neighbours are not written: reading rebuilds them from the vertices, then checks the whole
@@ -13,6 +14,8 @@
 // leaves the target unchanged. User data in vertices and cells is not written.
 #ifndef P3DT_INTERNAL_TRIANGULATION_IO_H
 #define P3DT_INTERNAL_TRIANGULATION_IO_H
+
+#include <CGAL/assertions.h>
 
 #include <iostream>
 #include <limits>
@@ -125,6 +128,7 @@ struct Triangulation_io {
       c->set_offsets(o);
       cells.push_back(c);
     }
+    if (nv != 0) t.tds_.set_dimension(3);
     try {
       glue_cells_along_facets(cells);
     } catch (const std::runtime_error& e) {
@@ -133,13 +137,19 @@ struct Triangulation_io {
     set_vertex_cells(cells);
     for (const Vertex_handle& v : vertex)
       if (v->cell() == Cell_handle()) bad("a vertex belongs to no cell");
-    t.covering_.set_state(Covering_mode(mode == 0 ? 0 : 1), h);
+    // A guaranteed 1-sheet triangulation may have long edges again (Lemma 4 still holds), but
+    // the guarantee cannot be checked from the cells: without long edges it holds anyway, with
+    // them the checked mode is the safe reading (each insertion verified).
+    t.covering_.set_state(mode == 0 ? Covering_mode::covering : Covering_mode::one_sheet_checked, h);
     t.covering_.recount_long_edges(t);
-    if (mode == 2) {
-      if (t.covering_.long_edge_incidences() != 0) bad("claims the 1-sheet guarantee but has long edges");
+    if (mode == 2 && t.covering_.long_edge_incidences() == 0)
       t.covering_.set_state(Covering_mode::one_sheet_guaranteed, h);
+    bool valid = false;
+    try {
+      valid = t.is_valid();
+    } catch (const CGAL::Failure_exception&) { // CGAL's own checks assert in debug builds
     }
-    if (!t.is_valid()) bad("the cells are not a valid periodic Delaunay triangulation");
+    if (!valid) bad("the cells are not a valid periodic Delaunay triangulation");
     t.refill_grid();
     target.swap(t);
   }

@@ -15,6 +15,9 @@
 
 #include <CGAL/Periodic_3_Delaunay_triangulation_3.h>
 #include <CGAL/Periodic_3_Delaunay_triangulation_traits_3.h>
+#include <CGAL/FPU.h>
+#include <CGAL/Interval_nt.h>
+#include <CGAL/predicates/kernel_ftC3.h>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +70,46 @@ struct Outcome {
 };
 
 enum class Reference { oracle, oracle_or_cgal, none };
+
+// The number of lifted points p + k*c (|k_i| <= 2) strictly inside the circumsphere of a
+// canonical cell, decided exactly (interval filter, then rationals).
+std::size_t points_inside(const Canonical_cell& cell, const std::vector<Point_3>& pts, const Domain& d) {
+  using I = CGAL::Interval_nt<false>;
+  auto lifted = [&](int id, const Int3& k, auto zero) {
+    using NT = decltype(zero);
+    const NT c(d.c);
+    return std::array<NT, 3>{NT(pts[std::size_t(id)].x()) + c * k[0], NT(pts[std::size_t(id)].y()) + c * k[1],
+                             NT(pts[std::size_t(id)].z()) + c * k[2]};
+  };
+  auto side = [&](int id, const Int3& k, auto zero) {
+    std::array<std::array<decltype(zero), 3>, 5> q;
+    for (int i = 0; i < 4; ++i) q[std::size_t(i)] = lifted(cell[std::size_t(i)].id, cell[std::size_t(i)].k, zero);
+    q[4] = lifted(id, k, zero);
+    return CGAL::side_of_bounded_sphereC3(q[0][0], q[0][1], q[0][2], q[1][0], q[1][1], q[1][2], q[2][0], q[2][1],
+                                          q[2][2], q[3][0], q[3][1], q[3][2], q[4][0], q[4][1], q[4][2]);
+  };
+  std::size_t inside = 0;
+  for (int id = 0; id < int(pts.size()); ++id)
+    for (int kx = -2; kx <= 2; ++kx)
+      for (int ky = -2; ky <= 2; ++ky)
+        for (int kz = -2; kz <= 2; ++kz) {
+          const Int3 k = {kx, ky, kz};
+          if (std::any_of(cell.begin(), cell.end(), [&](const Periodic_vertex& v) { return v.id == id && v.k == k; }))
+            continue;
+          CGAL::Bounded_side s;
+          {
+            CGAL::Protect_FPU_rounding<true> guard;
+            const CGAL::Uncertain<CGAL::Bounded_side> u = side(id, k, I(0));
+            if (CGAL::is_certain(u)) {
+              inside += CGAL::get_certain(u) == CGAL::ON_BOUNDED_SIDE;
+              continue;
+            }
+          }
+          s = side(id, k, Exact(0));
+          inside += s == CGAL::ON_BOUNDED_SIDE;
+        }
+  return inside;
+}
 
 // Range insertion of `input`, then one-by-one insertion of a shuffled copy (is_valid() after
 // every insertion when `validate_each`): both valid, with the distinct points as vertices, the
@@ -123,12 +166,25 @@ Outcome check_set(const std::string& name, const Domain& d, const std::vector<Po
     const Exact c(d.c);
     EXPECT_EQ(exact_stored_volume(t), c * c * c * Exact(int(copies_of(t))));
     if (reference == Reference::oracle_or_cgal) {
+      // CGAL's periodic triangulation. Where it differs, an exact brute-force test decides:
+      // p3dt's cells must have empty circumspheres (and CGAL's differing ones must not).
       Cgal_triangulation cgal(Cgal_triangulation::Iso_cuboid(d.a, d.a, d.a, d.a + d.c, d.a + d.c, d.a + d.c));
       cgal.insert(pts.begin(), pts.end());
-      EXPECT_TRUE(cgal.is_valid());
       const std::function<int(const Point_3&)> id_of = [&ids](const Point_3& p) { return ids(p); };
-      EXPECT_EQ(out.form, canonical_from_cgal_periodic(cgal, id_of)) << "p3dt differs from CGAL";
-      oracle_note = "not applicable (copies not exact); CGAL compared";
+      const Canonical_triangulation theirs = canonical_from_cgal_periodic(cgal, id_of);
+      if (theirs == out.form) {
+        oracle_note = "not applicable (copies not exact); CGAL equal";
+      } else {
+        std::vector<Canonical_cell> only_p3dt, only_cgal;
+        std::set_difference(out.form.begin(), out.form.end(), theirs.begin(), theirs.end(), std::back_inserter(only_p3dt));
+        std::set_difference(theirs.begin(), theirs.end(), out.form.begin(), out.form.end(), std::back_inserter(only_cgal));
+        std::size_t cgal_bad = 0;
+        for (const Canonical_cell& cell : only_p3dt) EXPECT_EQ(points_inside(cell, pts, d), 0u) << "p3dt cell " << cell;
+        for (const Canonical_cell& cell : only_cgal) cgal_bad += points_inside(cell, pts, d) != 0;
+        oracle_note = "not applicable (copies not exact); CGAL 5.5 differs (" + difference(theirs, out.form, "CGAL") +
+                      "), " + std::to_string(cgal_bad) + " of its " + std::to_string(only_cgal.size()) +
+                      " differing cells have a point strictly inside their circumsphere, p3dt's none";
+      }
     } else {
       oracle_note = "not applicable (copies not exact); exact local checks only";
     }
@@ -667,7 +723,7 @@ std::string doubled(const std::string& text) {
   return os.str();
 }
 
-TEST(Adversarial, DISABLED_StreamRejectsATriangulationListedTwice) {
+TEST(Adversarial, StreamRejectsATriangulationListedTwice) {
   for (const std::size_t n : {std::size_t(60), std::size_t(5)}) {  // 1 sheet, covering
     SCOPED_TRACE(std::to_string(n) + " points");
     const std::vector<Point_3> pts = random_dyadic_points(n, unit_cube, 517u);
@@ -678,7 +734,7 @@ TEST(Adversarial, DISABLED_StreamRejectsATriangulationListedTwice) {
     const std::string before = text_of(target);
     std::istringstream is(twice);
     EXPECT_THROW(is >> target, std::runtime_error);
-    EXPECT_EQ(text_of(target), before);
+    EXPECT_TRUE(text_of(target) == before) << "the target changed";
   }
 }
 

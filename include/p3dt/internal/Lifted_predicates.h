@@ -156,6 +156,21 @@ public:
     });
   }
 
+  /// Six times the signed volume of the lifted tetrahedron, exactly.
+  Exact six_times_volume(const Point& p0, const Offset& k0, const Point& p1, const Offset& k1,
+                         const Point& p2, const Offset& k2, const Point& p3, const Offset& k3) const {
+    const std::array<const Point*, 4> p = {&p0, &p1, &p2, &p3};
+    const std::array<Offset, 4> k = {Offset(), k1 - k0, k2 - k0, k3 - k0};
+    const auto x = lifted<Exact>(p, k, ce_);
+    Exact d[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int a = 0; a < 3; ++a) d[i][a] = x[std::size_t(i + 1)][std::size_t(a)] - x[0][std::size_t(a)];
+    return d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) - d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
+           d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0]);
+  }
+  /// The domain's edge lengths, exactly.
+  const std::array<Exact, 3>& exact_edge_lengths() const { return ce_; }
+
   /// The paper's long edge: |(q,kq) − (p,kp)| ≥ c_min/√6, decided exactly as 6·|d|² ≥ c_min²
   /// (an edge of length exactly c_min/√6 is not "shorter than" the threshold, so it is long).
   bool is_long_edge(const Point& p, const Offset& kp, const Point& q, const Offset& kq) const {

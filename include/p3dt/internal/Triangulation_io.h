@@ -17,6 +17,8 @@
 
 #include <CGAL/assertions.h>
 
+#include <algorithm>
+#include <array>
 #include <iostream>
 #include <limits>
 #include <stdexcept>
@@ -144,6 +146,25 @@ struct Triangulation_io {
     t.covering_.recount_long_edges(t);
     if (mode == 2 && t.covering_.long_edge_incidences() == 0)
       t.covering_.set_state(Covering_mode::one_sheet_guaranteed, h);
+    // Local checks cannot tell the torus from a multiple cover of it: each point must be one
+    // vertex, and the cells must fill the stored torus exactly once (exact volume).
+    {
+      std::vector<std::array<FT, 3>> originals;
+      for (const Vertex_handle& v : vertex)
+        if (v->copy_index() == 0) originals.push_back({v->point().x(), v->point().y(), v->point().z()});
+      std::sort(originals.begin(), originals.end());
+      if (std::adjacent_find(originals.begin(), originals.end()) != originals.end())
+        bad("a point has two vertices");
+      const auto& pred = t.geom_traits().lifted_predicates();
+      typename Tr::Geom_traits::Lifted_predicates::Exact six_volume(0);
+      for (const Cell_handle& c : cells)
+        six_volume += pred.six_times_volume(c->vertex(0)->point(), t.get_offset(c, 0), c->vertex(1)->point(),
+                                            t.get_offset(c, 1), c->vertex(2)->point(), t.get_offset(c, 2),
+                                            c->vertex(3)->point(), t.get_offset(c, 3));
+      const auto& ce = pred.exact_edge_lengths();
+      if (nv != 0 && six_volume != 6 * ce[0] * ce[1] * ce[2] * copies)
+        bad("the cells do not fill the domain exactly once");
+    }
     bool valid = false;
     try {
       valid = t.is_valid();

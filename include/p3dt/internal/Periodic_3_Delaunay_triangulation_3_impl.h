@@ -196,7 +196,7 @@ template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_in_covering(const Point& q, Cell_handle hint) {
   // Copy 0 first: it tells whether q is already there.
-  Cell_handle start = hint != Cell_handle() ? hint : start_cell(hint);
+  Cell_handle start = start_cell(hint);
   Offset kq = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
   Locate_type lt;
   int li, lj;

@@ -737,7 +737,9 @@ void check_round_trip(T& t, const std::vector<Point_3>& pts, const Domain& d, bo
   EXPECT_EQ(u.dimension(), t.dimension());
   EXPECT_EQ(u.number_of_stored_cells(), t.number_of_stored_cells());
   EXPECT_EQ(u.domain(), t.domain());
-  if (guarantee_reads_back) EXPECT_EQ(text_of(u), text_of(t));
+  if (guarantee_reads_back) {
+    EXPECT_EQ(text_of(u), text_of(t));
+  }
   const std::vector<Point_3> extra = random_dyadic_points(10, d, 71u);
   for (const Point_3& p : extra) {
     t.insert(p);

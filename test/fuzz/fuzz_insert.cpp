@@ -25,6 +25,8 @@
 //   * where every copy p +- 2c is exact in double: equal to oracle_delaunay (test/support).
 #include "fuzz_common.h"
 
+#include <CGAL/exceptions.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -442,6 +444,9 @@ void run(const std::uint8_t* data, std::size_t size) {
     require(!exact_copies, "the oracle refused points with exact copies");
   } catch (const std::runtime_error&) {
     // The oracle's double circumcentres could not certify (extreme magnitudes): no verdict.
+  } catch (const CGAL::Failure_exception&) {
+    // With CGAL's assertions on (P3DT_FUZZ_WITH_ASSERTIONS), the oracle's double circumcentre
+    // asserts on cells so small that its determinant underflows (subnormal domains): no verdict.
   }
   if (have_oracle) {
     require(form == oracle, "p3dt differs from oracle_delaunay");

@@ -17,6 +17,8 @@
 // Any other exception, a crash or a sanitizer report is a finding.
 #include "fuzz_common.h"
 
+#include <CGAL/exceptions.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -175,6 +177,8 @@ void check_read(const T& t) {
       oracle = p3dt_test::oracle_delaunay(pts, {a, a, a}, c);
     } catch (const std::runtime_error&) {
       return;  // the oracle could not certify (extreme magnitudes): no verdict
+    } catch (const CGAL::Failure_exception&) {
+      return;  // with CGAL's assertions on, its circumcentre asserts on underflow: no verdict
     }
     require(form == oracle, "operator>> accepted cells that are not the Delaunay triangulation of their points");
   }

@@ -513,11 +513,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::locate(const Point& p, Offset& lo
                                                      int& li, int& lj, Cell_handle start) const {
   li = lj = -1;
   lo = Offset();
+  const Point q = checked_point(p, std::size_t(-1)); // bad points throw, even when empty
   if (number_of_vertices() == 0) {
     lt = EMPTY;
     return Cell_handle();
   }
-  const Point q = checked_point(p, std::size_t(-1));
   if (start == Cell_handle()) {
     const Vertex_handle near = grid_.near(q);
     start = near != Vertex_handle() ? near->cell() : tds_.cells_begin();
@@ -529,6 +529,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::locate(const Point& p, Offset& lo
 template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::nearest_vertex(const Point& p, Cell_handle start) const {
+  checked_point(p, std::size_t(-1)); // bad points throw, even when empty
   if (number_of_vertices() == 0) return Vertex_handle();
   const auto& pred = gt_.lifted_predicates();
   Offset kq;

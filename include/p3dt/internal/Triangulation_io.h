@@ -72,6 +72,8 @@ struct Triangulation_io {
     double b[6];
     for (double& x : b)
       if (!(is >> x)) bad("malformed domain");
+    for (int a = 0; a < 3; ++a)
+      if (!(b[a] < b[a + 3])) bad("the domain's lower corner is not below its upper corner");
     Tr t(target.geom_traits());
     try {
       t.gt_.set_domain(typename Tr::Iso_cuboid(b[0], b[1], b[2], b[3], b[4], b[5]));

@@ -9,7 +9,8 @@
 // the rebuild's number of cells (and with --check passes is_valid()). Nothing asserts speed.
 //
 //   p3dt_timestep_benchmark [--sizes 100000,...] [--displacements 0.01,0.05,0.2,1]
-//                           [--no-cgal] [--check] [--seed S] [--markdown FILE]
+//                           [--no-cgal] [--check] [--seed S] [--repeat R] [--markdown FILE]
+// --repeat R: the p3dt update and rebuild are timed R times each and the medians reported.
 // SPDX-License-Identifier: MIT
 
 #include <p3dt/Periodic_3_Delaunay_triangulation_3.h>
@@ -19,6 +20,7 @@
 #include <CGAL/Periodic_3_Delaunay_triangulation_traits_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -45,6 +47,11 @@ using Cgal_gt = CGAL::Periodic_3_Delaunay_triangulation_traits_3<K>;
 using Cgal_t = CGAL::Periodic_3_Delaunay_triangulation_3<Cgal_gt>;
 using Clock = std::chrono::steady_clock;
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::vector<double> parse_list(const std::string& s) {
@@ -63,7 +70,8 @@ double wrap(double x) {
 struct Row {
   std::size_t n;
   double f, bulk, rebuild, cgal;
-  std::size_t repaired;
+  std::size_t one_by_one, bad_facets, flips;
+  bool rebuilt;
   std::size_t cells;
 };
 
@@ -73,6 +81,7 @@ int main(int argc, char** argv) {
   std::vector<double> sizes = {100000}, fs = {0.01, 0.05, 0.2, 1.0};
   bool with_cgal = true, check = false;
   unsigned seed = 42;
+  int repeat = 1;
   std::string markdown;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -85,10 +94,11 @@ int main(int argc, char** argv) {
     else if (a == "--no-cgal") with_cgal = false;
     else if (a == "--check") check = true;
     else if (a == "--seed") seed = unsigned(std::stoul(next()));
+    else if (a == "--repeat") repeat = std::max(1, std::stoi(next()));
     else if (a == "--markdown") markdown = next();
     else {
       std::cout << "usage: p3dt_timestep_benchmark [--sizes N,...] [--displacements f,...] [--no-cgal] "
-                   "[--check] [--seed S] [--markdown FILE]\n";
+                   "[--check] [--seed S] [--repeat R] [--markdown FILE]\n";
       return a == "--help" ? 0 : 2;
     }
   }
@@ -110,10 +120,12 @@ int main(int argc, char** argv) {
         const double s = f * d / len;
         new_pts.emplace_back(wrap(p.x() + s * g[0]), wrap(p.y() + s * g[1]), wrap(p.z() + s * g[2]));
       }
-      Row row{n, f, 0, 0, -1, 0, 0};
+      Row row{n, f, 0, 0, -1, 0, 0, 0, false, 0};
 
-      // p3dt bulk update.
-      {
+      // p3dt bulk update and rebuild, `repeat` times each (the medians are reported; the old
+      // triangulation is built again, untimed, before each update).
+      std::vector<double> bulk_s, rebuild_s;
+      for (int r = 0; r < repeat; ++r) {
         std::vector<std::pair<Point, std::size_t>> with_info;
         for (std::size_t i = 0; i < n; ++i) with_info.emplace_back(old_pts[i], i);
         T t(T::Iso_cuboid(0, 0, 0, 1, 1, 1));
@@ -121,23 +133,30 @@ int main(int argc, char** argv) {
         std::vector<std::pair<T::Vertex_handle, Point>> moves(n);
         for (T::Vertex_handle v : t.unique_vertex_handles()) moves[v->info()] = {v, new_pts[v->info()]};
         const Clock::time_point t0 = Clock::now();
-        row.repaired = t.move_points(moves.begin(), moves.end());
-        row.bulk = seconds_since(t0);
+        t.move_points(moves.begin(), moves.end());
+        bulk_s.push_back(seconds_since(t0));
+        const T::Motion_statistics& ms = t.motion_statistics();
+        row.one_by_one = ms.one_by_one;
+        row.bad_facets = ms.bad_facets;
+        row.flips = ms.flips_23 + ms.flips_32;
+        row.rebuilt = ms.rebuilt;
 
         const Clock::time_point t1 = Clock::now();
-        T r(new_pts.begin(), new_pts.end(), T::Iso_cuboid(0, 0, 0, 1, 1, 1));
-        row.rebuild = seconds_since(t1);
-        row.cells = r.number_of_cells();
-        if (r.number_of_cells() != t.number_of_cells() || t.number_of_vertices() != n) {
-          std::cerr << "mismatch: bulk update " << t.number_of_cells() << " cells, rebuild " << r.number_of_cells()
+        T rb(new_pts.begin(), new_pts.end(), T::Iso_cuboid(0, 0, 0, 1, 1, 1));
+        rebuild_s.push_back(seconds_since(t1));
+        row.cells = rb.number_of_cells();
+        if (rb.number_of_cells() != t.number_of_cells() || t.number_of_vertices() != n) {
+          std::cerr << "mismatch: bulk update " << t.number_of_cells() << " cells, rebuild " << rb.number_of_cells()
                     << '\n';
           status = 1;
         }
-        if (check && !t.is_valid()) {
+        if (check && r == 0 && !t.is_valid()) {
           std::cerr << "bulk update: is_valid() failed\n";
           status = 1;
         }
       }
+      row.bulk = median(bulk_s);
+      row.rebuild = median(rebuild_s);
       // CGAL's move_point, vertex by vertex.
       if (with_cgal) {
         Cgal_t ct(Cgal_t::Iso_cuboid(0, 0, 0, 1, 1, 1));
@@ -156,18 +175,21 @@ int main(int argc, char** argv) {
         }
       }
       rows.push_back(row);
-      std::cout << std::setprecision(4) << "n=" << n << " f=" << f << ": bulk " << row.bulk << " s (" << row.repaired
-                << " vertices not certified in place), rebuild " << row.rebuild << " s, CGAL move_point " << row.cgal
+      std::cout << std::setprecision(4) << "n=" << n << " f=" << f << ": bulk " << row.bulk << " s ("
+                << row.bad_facets << " bad facets, " << row.flips << " flips, " << row.one_by_one << " moved one by one"
+                << (row.rebuilt ? ", rebuilt" : "") << "), rebuild " << row.rebuild << " s, CGAL move_point " << row.cgal
                 << " s, rebuild/bulk " << row.rebuild / row.bulk << std::endl;
     }
   }
   std::ostringstream md;
-  md << "| n | displacement (× mean spacing) | p3dt bulk update (s) | vertices not certified in place | p3dt rebuild (s) | "
-        "CGAL move_point (s) | rebuild / bulk | CGAL / bulk |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << "| n | displacement (× mean spacing) | p3dt bulk update (s) | facets not locally Delaunay | flips | "
+        "vertices moved one by one | p3dt rebuild (s) | CGAL move_point (s) | rebuild / bulk | CGAL / bulk |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
-    md << std::setprecision(3) << "| " << r.n << " | " << r.f << " | " << r.bulk << " | " << r.repaired << " ("
-       << std::fixed << std::setprecision(1) << 100.0 * double(r.repaired) / double(r.n) << "%) | "
-       << std::defaultfloat << std::setprecision(3) << r.rebuild << " | ";
+    md << std::setprecision(3) << "| " << r.n << " | " << r.f << " | " << r.bulk << " | ";
+    if (r.rebuilt) md << r.bad_facets << " | rebuilt | — | ";
+    else md << r.bad_facets << " | " << r.flips << " | " << r.one_by_one << " | ";
+    md << r.rebuild << " | ";
     if (r.cgal >= 0) md << r.cgal << " | "; else md << "— | ";
     md << std::setprecision(2) << r.rebuild / r.bulk << " | ";
     if (r.cgal >= 0) md << r.cgal / r.bulk << " |\n"; else md << "— |\n";

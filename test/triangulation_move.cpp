@@ -149,11 +149,21 @@ TEST(Move, RandomSequencesThroughBothPhases) {
   }
 }
 
+// How a bulk update is expected to go (Motion_statistics), checked on the first step.
+enum class Path { any, flips, rounds, rebuild };
+struct Paths_seen {
+  int flipped = 0, rounds = 0, rebuilt = 0, undone = 0, covering = 0;
+};
+
 // Bulk update of a whole time step, at several displacement scales, including points that
 // cross the boundary; handles and info survive; the result is the oracle's.
-void bulk_step(const Domain& d, std::size_t n, double displacement, std::uint32_t seed, bool expect_in_place = false) {
+// Counts in `seen` which way each update went (what ran, not what it was asked).
+void bulk_steps(const Domain& d, const std::vector<Point_3>& pts, double displacement, std::uint32_t seed,
+                Path path = Path::any, int steps = 3, Paths_seen* seen_out = nullptr) {
+  Paths_seen dummy;
+  Paths_seen& seen = seen_out ? *seen_out : dummy;
+  const std::size_t n = pts.size();
   SCOPED_TRACE(d.name() + ", n = " + std::to_string(n) + ", displacement " + std::to_string(displacement));
-  const std::vector<Point_3> pts = random_dyadic_points(n, d, seed);
   Ti t(d.iso());
   std::vector<std::pair<Point_3, int>> with_info;
   for (std::size_t i = 0; i < n; ++i) with_info.emplace_back(pts[i], int(i));
@@ -162,18 +172,34 @@ void bulk_step(const Domain& d, std::size_t n, double displacement, std::uint32_
   for (Ti::Vertex_handle v : t.unique_vertex_handles()) h[std::size_t(v->info())] = v;
   std::mt19937 rng(seed + 1);
   std::vector<Point_3> now = pts;
-  for (int step = 0; step < 3; ++step) {
+  for (int step = 0; step < steps; ++step) {
     std::vector<std::pair<Ti::Vertex_handle, Point_3>> moves;
     for (std::size_t i = 0; i < n; ++i) {
       const Point_3 target = jitter(now[i], displacement, rng);
       moves.emplace_back(h[i], target);
       now[i] = wrapped(target, d);
     }
-    const std::size_t repaired = t.move_points(moves.begin(), moves.end());
-    if (expect_in_place && step == 0) {
-      // The in-place path: certified in place, the few failures repaired one by one.
-      EXPECT_GT(repaired, 0u);
-      EXPECT_LT(repaired * 8, n);
+    const bool was_1_sheet = t.is_1_cover();
+    const std::size_t one_by_one = t.move_points(moves.begin(), moves.end());
+    const Ti::Motion_statistics& ms = t.motion_statistics();
+    EXPECT_EQ(ms.moved, n);
+    if (!was_1_sheet) ++seen.covering;
+    else if (ms.rebuilt) ++seen.rebuilt;
+    else if (ms.undone) ++seen.undone;
+    else ++seen.flipped;
+    if (was_1_sheet && ms.held_back > 0 && !ms.rebuilt && !ms.undone) ++seen.rounds;
+    if (step == 0 && was_1_sheet && (path == Path::flips || path == Path::rounds)) {
+      if (path == Path::rounds) {
+        EXPECT_GT(ms.held_back, 0u);
+      }
+      EXPECT_FALSE(ms.rebuilt);
+      EXPECT_GT(ms.flips_23 + ms.flips_32, 0u);
+      EXPECT_LE(ms.flips_23 + ms.flips_32, 4 * ms.bad_facets + 4 * n);
+      EXPECT_EQ(one_by_one, ms.one_by_one);
+      EXPECT_LT(one_by_one * 50, n);
+    }
+    if (step == 0 && was_1_sheet && path == Path::rebuild) {
+      EXPECT_TRUE(ms.rebuilt);
     }
     ASSERT_TRUE(valid(t)) << "step " << step;
     ASSERT_EQ(t.number_of_vertices(), n);
@@ -184,12 +210,43 @@ void bulk_step(const Domain& d, std::size_t n, double displacement, std::uint32_
     ASSERT_TRUE(same_as_oracle(canonical_form(t, Point_ids<>(points_by_info(t, n))), oracle_of(now, d))) << "step " << step;
   }
 }
+void bulk_step(const Domain& d, std::size_t n, double displacement, std::uint32_t seed, Path path = Path::any,
+               Paths_seen* seen = nullptr) {
+  bulk_steps(d, random_dyadic_points(n, d, seed), displacement, seed, path, 3, seen);
+}
 
-TEST(Move, BulkTinyDisplacementsRepairInPlace) { bulk_step(unit_cube, 400, 1.0 / 16384, 70, true); }
+// Spacing of n uniform points in the unit cube: n^(-1/3). 2000 points: about 1/12.6.
+TEST(Move, BulkTinyDisplacementsAreFlipped) { bulk_step(unit_cube, 2000, 1.0 / 65536, 70, Path::flips); }
+TEST(Move, BulkSmallDisplacementsAreFlipped) { bulk_step(unit_cube, 2000, 1.0 / 512, 75, Path::flips); }
+// About 5% of the spacing: cells turn over, their vertices get there in several rounds.
+TEST(Move, BulkTurnedCellsAdvanceInRounds) { bulk_step(big_cube, 2000, 100.0 / 256, 76, Path::rounds); }
 TEST(Move, BulkSmallDisplacements) { bulk_step(unit_cube, 400, 1.0 / 1024, 71); }
 TEST(Move, BulkMediumDisplacements) { bulk_step(big_cube, 400, 100.0 / 64, 72); }
-TEST(Move, BulkLargeDisplacements) { bulk_step(unit_cube, 300, 1.0 / 4, 73); }
+TEST(Move, BulkLargeDisplacements) { bulk_step(unit_cube, 300, 1.0 / 4, 73, Path::rebuild); }
 TEST(Move, BulkInTheCovering) { bulk_step(big_cube, 8, 100.0 / 8, 74); }
+
+// A cubic lattice moved by tiny dyadic steps: every facet starts cospherical and many
+// flips meet coplanar configurations (4-4 flips, which are not done): the perturbation
+// decides, stuck flips fall back, and the result is still the oracle's.
+TEST(Move, BulkPerturbedLattice) {
+  bulk_steps(unit_cube, cubic_grid(8, unit_cube), 1.0 / 1048576, 77, Path::any, 2);
+  std::vector<Point_3> jittered;
+  std::mt19937 rng(78);
+  for (const Point_3& p : cubic_grid(8, unit_cube)) jittered.push_back(wrapped(jitter(p, 1.0 / 4096, rng), unit_cube));
+  bulk_steps(unit_cube, jittered, 1.0 / 2048, 79, Path::any, 2);
+}
+
+// Small sets with large motions: some updates end where 1 sheet is impossible (rebuild
+// refused, flips undone, every vertex moved one by one), some go through the covering.
+TEST(Move, BulkSmallSetsLargeMotions) {
+  Paths_seen all;
+  for (std::uint32_t seed = 0; seed < 6; ++seed) bulk_step(big_cube, 60 + 10 * seed, 100.0 / 4, 90 + seed, Path::any, &all);
+  // These seeds reach each of the ways out at least once (counts when written: 13 rebuilt,
+  // 2 undone, 3 in the covering).
+  EXPECT_GT(all.rebuilt, 0);
+  EXPECT_GT(all.undone, 0);
+  EXPECT_GT(all.covering, 0);
+}
 
 // Most vertices fail their certificates (large motion): the handle-preserving rebuild. Two
 // vertices sent to the same point merge: one of them survives, with its info.
@@ -209,8 +266,8 @@ TEST(Move, BulkRebuildMergesCoincidentPoints) {
   }
   moves[7].second = moves[3].second;
   now[7] = now[3];
-  const std::size_t failing = t.move_points(moves.begin(), moves.end());
-  EXPECT_GT(failing * 8, n); // the rebuild path
+  t.move_points(moves.begin(), moves.end());
+  EXPECT_TRUE(t.motion_statistics().rebuilt);
   ASSERT_TRUE(valid(t));
   ASSERT_EQ(t.number_of_vertices(), n - 1);
   std::vector<Point_3> live;

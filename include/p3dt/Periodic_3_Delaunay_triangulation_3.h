@@ -8,6 +8,7 @@
 #include <p3dt/Periodic_3_triangulation_ds_cell_base_3.h>
 #include <p3dt/Periodic_3_triangulation_ds_vertex_base_3.h>
 #include <p3dt/internal/Covering_space.h>
+#include <p3dt/internal/Flip_repair.h>
 #include <p3dt/internal/Initial_lattice.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Tds_gluing.h>
@@ -399,16 +400,29 @@ public:
   /// Bulk update for a time step: moves each vertex of a range of std::pair<Vertex_handle,
   /// Point> to its point (wrapped as in move_point), reusing what is still valid. All points
   /// are checked first (std::invalid_argument, nothing changed). In 1 sheet, all points are
-  /// moved in place and every cell and facet is certified with the exact predicates; the
-  /// vertices of failing tests are moved back until everything holds, then moved one by one
-  /// with move_point(). Vertex handles and their info survive; cell handles may not. Two new
-  /// points that coincide merge as in move_point (the later one is removed). When many
-  /// certificates fail, the triangulation of the new points is rebuilt instead, still keeping
-  /// the vertex objects. In the covering every vertex goes through move_point(). Returns the
-  /// number of vertices that were not certified in place (repaired one by one, or all moved
-  /// vertices after a rebuild).
+  /// moved in place; the vertices of cells that turned over are moved back until every cell
+  /// is positively oriented; the facets that are no longer locally Delaunay are flipped
+  /// (Lawson's flips with the exact predicates); the vertices moved back then go one by one
+  /// through move_point(). When the flips get stuck or would be too many, the triangulation of
+  /// the new points is rebuilt instead, still keeping the vertex objects. In the covering
+  /// every vertex goes through move_point(). Vertex handles and their info survive; cell
+  /// handles may not. Two new points that coincide merge as in move_point (the later one is
+  /// removed). Returns the number of vertices that were not updated by the flips (moved one by
+  /// one, or all moved vertices after a rebuild); motion_statistics() tells more.
   template <class InputIterator>
   size_type move_points(InputIterator first, InputIterator last);
+
+  /// What the last move_points() did.
+  struct Motion_statistics {
+    size_type moved = 0;       ///< vertices whose point changed
+    size_type one_by_one = 0;  ///< of those, moved by move_point() (all of them in the covering)
+    size_type bad_facets = 0;  ///< facets not locally Delaunay once the points were moved
+    size_type held_back = 0;   ///< vertices held back because a cell of theirs turned over
+    size_type flips_23 = 0, flips_32 = 0;
+    bool rebuilt = false;      ///< the triangulation of the new points was built from scratch
+    bool undone = false;       ///< the flips were undone, every vertex moved by move_point()
+  };
+  const Motion_statistics& motion_statistics() const { return motion_statistics_; }
 
   // ---- Iteration ------------------------------------------------------------------------
   // The stored simplices (27 translates of each in the covering) and the unique ones (each
@@ -510,6 +524,7 @@ private:
   friend class internal::Covering_space<Self>;
   friend struct internal::Triangulation_io<Self>;
   friend class internal::Vertex_removal<Self>;
+  friend class internal::Flip_repair<Self>;
 
   size_type copies() const { return size_type(covering_.copies()); }
   void init_tds() {
@@ -596,9 +611,11 @@ private:
   void stored_copies(Vertex_handle v, std::vector<Vertex_handle>& out) const;
   void transplant(Vertex_handle from, Vertex_handle to);
   void after_removal(bool needs_covering);
-  bool certify_cell(Cell_handle c, bool all_facets) const;
+  bool is_positively_oriented(Cell_handle c) const;
   bool rebuild_keeping_vertices(const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point);
   internal::Vertex_removal<Self> remover_;
+  internal::Flip_repair<Self> flips_;
+  Motion_statistics motion_statistics_;
 
   Geom_traits gt_;
   Tds tds_;

@@ -331,6 +331,20 @@ public:
     recount_long_edges(tr);
   }
 
+  /// After a motion in 1 sheet: installs every cell's long edges, computed beforehand with
+  /// long_edge_mask() in the order of the cells (that part may throw), without allocating. The
+  /// triangulation becomes checked, as in leave_guarantee().
+  void adopt_long_edges(Tr& tr, const std::vector<unsigned char>& masks) noexcept {
+    stay_checked_ = true;
+    mode_ = Covering_mode::one_sheet_checked;
+    long_edges_ = 0;
+    std::size_t i = 0;
+    for (auto c = tr.tds_.cells_begin(); c != tr.tds_.cells_end(); ++c, ++i) {
+      c->set_long_edge_mask(masks[i]);
+      long_edges_ += std::size_t(popcount6(masks[i]));
+    }
+  }
+
   /// Restores the mode after the cells were rebuilt wholesale (stream input).
   void set_state(Covering_mode m, const Sheets& h) {
     set_sheets(h);
@@ -351,6 +365,10 @@ public:
     const auto& pred = tr.geom_traits().lifted_predicates();
     std::array<Offset, 4> k;
     for (int i = 0; i < 4; ++i) k[std::size_t(i)] = lift(c, i);
+    if (k[0] == k[1] && k[0] == k[2] && k[0] == k[3] &&
+        pred.surely_no_long_edge(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                                 c->vertex(3)->point()))
+      return 0; // the usual case, decided without looking at the edges one by one
     unsigned m = 0;
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)

@@ -171,6 +171,27 @@ public:
   /// The domain's edge lengths, exactly.
   const std::array<Exact, 3>& exact_edge_lengths() const { return ce_; }
 
+  /// A quick certificate that no edge of the tetrahedron p0p1p2p3 (all four at the same lift)
+  /// is long: every edge is a diagonal of a sub-box of the bounding box, so 6·diag² < c_min²
+  /// suffices. With u = 2^-53 the computed extents and their sum of squares are within a
+  /// factor (1 + 12u) of the true ones; the margin of 64u covers that and the final products.
+  /// false means "not certified" (then ask is_long_edge() per edge).
+  bool surely_no_long_edge(const Point& p0, const Point& p1, const Point& p2, const Point& p3) const {
+    if constexpr (std::is_same_v<FT, double>) {
+      constexpr double u = 1.0 / 9007199254740992.0; // 2^-53
+      double s = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double lo = std::min(std::min(p0[a], p1[a]), std::min(p2[a], p3[a]));
+        const double hi = std::max(std::max(p0[a], p1[a]), std::max(p2[a], p3[a]));
+        s += (hi - lo) * (hi - lo);
+      }
+      const double rhs = cmin_ * cmin_;
+      return rhs > 1e-250 && rhs < 1e250 && 6 * s * (1 + 64 * u) < rhs * (1 - 64 * u);
+    } else {
+      return false;
+    }
+  }
+
   /// The paper's long edge: |(q,kq) − (p,kp)| ≥ c_min/√6, decided exactly as 6·|d|² ≥ c_min²
   /// (an edge of length exactly c_min/√6 is not "shorter than" the threshold, so it is long).
   bool is_long_edge(const Point& p, const Offset& kp, const Point& q, const Offset& kq) const {

@@ -139,39 +139,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_point(Vertex_handle v, const
   return v;
 }
 
-// Exact certificate of one cell: positive orientation and, across each facet, the opposite
-// vertex outside the perturbed circumsphere. Without `all_facets`, only the facets towards a
-// neighbour of higher address are tested (a full pass then tests each facet once; a facet
-// skipped because its other cell fails is covered by that cell's blame, see move_points).
+// Whether the moved cell c is still positively oriented (exact).
 template <class Gt, class Tds_>
-bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::certify_cell(Cell_handle c, bool all_facets) const {
-  const auto& pred = gt_.lifted_predicates();
-  const typename Gt::Kernel kernel;
-  std::array<Offset, 4> k;
-  for (int i = 0; i < 4; ++i) k[std::size_t(i)] = get_offset(c, i);
-  const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(), &p2 = c->vertex(2)->point(),
-              &p3 = c->vertex(3)->point();
-  // All lifts zero (1 sheet, a cell inside the domain): the kernel's filtered predicates.
-  const bool flat = copies() == 1 && (c->offset_word() & internal::cell_offsets_field()) == 0;
-  const CGAL::Orientation o = flat ? kernel.orientation_3_object()(p0, p1, p2, p3)
-                                   : pred.orientation(p0, k[0], p1, k[1], p2, k[2], p3, k[3]);
-  if (o != CGAL::POSITIVE) return false;
-  for (int i = 0; i < 4; ++i) {
-    const Cell_handle n = c->neighbor(i);
-    if (!all_facets && !std::less<const Cell*>()(&*c, &*n)) continue;
-    const int mi = n->index(c);
-    if (flat && (n->offset_word() & internal::cell_offsets_field()) == 0) {
-      const CGAL::Oriented_side s =
-          kernel.side_of_oriented_sphere_3_object()(p0, p1, p2, p3, n->vertex(mi)->point());
-      if (s == CGAL::ON_NEGATIVE_SIDE) continue;
-      if (s == CGAL::ON_POSITIVE_SIDE) return false;
-    }
-    const Offset km = get_offset(n, mi) - frame_shift(c, i, n);
-    if (pred.side_of_oriented_sphere_perturbed(p0, k[0], p1, k[1], p2, k[2], p3, k[3],
-                                               n->vertex(mi)->point(), km) != CGAL::ON_NEGATIVE_SIDE)
-      return false;
-  }
-  return true;
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::is_positively_oriented(Cell_handle c) const {
+  return gt_.lifted_predicates().orientation(c->vertex(0)->point(), get_offset(c, 0), c->vertex(1)->point(),
+                                             get_offset(c, 1), c->vertex(2)->point(), get_offset(c, 2),
+                                             c->vertex(3)->point(), get_offset(c, 3)) == CGAL::POSITIVE;
 }
 
 // The fallback of the bulk update when many vertices fail their certificates: the Delaunay
@@ -219,9 +192,9 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::rebuild_keeping_vertices(
   }
   for (const Vertex_handle& v : verts) v->scratch() = -1;
   for (const Vertex_handle& v : merged) tds_.delete_vertex(v);
-  covering_ = fresh.covering_;
+  covering_ = std::move(fresh.covering_);
   next_projection_test_ = fresh.next_projection_test_;
-  refill_grid();
+  grid_.renote(tds_.vertices_begin(), tds_.vertices_end()); // from the swap on, nothing throws
   forget_hints();
   return true;
 }
@@ -229,157 +202,291 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::rebuild_keeping_vertices(
 // The bulk update. In 1 sheet:
 //  1. check every new point (wrapped into the domain); choose for each vertex the lift of its
 //     new position nearest to the old one (the motion in the universal cover);
-//  2. move every point in place: new coordinates, cell offsets shifted by the lift change;
-//  3. certify every cell (certify_cell). The combinatorics did not change, so the projection is
-//     still a simplicial complex; the stored cells, moved continuously, still map onto the torus
-//     with degree 1, so positively oriented cells tile it and locally Delaunay facets make it
-//     the Delaunay triangulation;
-//  4. move the vertices of failing cells back to their old positions, recertify around them,
-//     repeat (the old triangulation is valid, so this ends);
-//  5. move the vertices moved back with move_point(), one by one.
-// When more than 1/50 of a sample of the cells, or more than 1/8 of the vertices, fail at step
-// 3, the repair would cost more than a rebuild: rebuild_keeping_vertices() takes over.
-// In the covering (rare: few points), or when an offset would leave the packable range, every
-// vertex goes through move_point().
+//  2. move every point in place: new coordinates, cell offsets shifted by the lift changes;
+//  3. move back the vertices of the cells that are no longer positively oriented, until all
+//     are (with every vertex back the old triangulation is restored, so this ends). The stored
+//     cells, moved continuously in the universal cover, still map onto the torus with degree 1,
+//     and positively oriented cells of a degree-1 map tile it: a triangulation of the torus
+//     with the old combinatorics;
+//  4. flip the facets that are not locally (perturbed) Delaunay (Flip_repair). Once none is
+//     left, the triangulation is the perturbed Delaunay triangulation of the current points. A
+//     new edge may double an old one (a 2-cycle): then everything is undone and every vertex
+//     moves one by one;
+//  5. move the vertices moved back at 3 with move_point(), one by one.
+// When the flips get stuck, or there are more bad facets than vertices (a rebuild is cheaper
+// then), rebuild_keeping_vertices() takes over. An exception in 2-4 (memory, an exact
+// predicate) puts every cell and point back before it propagates; each move of 5 is a
+// move_point(). In the covering (rare: few points), or when an offset would leave the packable
+// range, every vertex goes through move_point().
 template <class Gt, class Tds_>
 template <class InputIterator>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::size_type
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, InputIterator last) {
+  motion_statistics_ = Motion_statistics();
   std::vector<std::pair<Vertex_handle, Point>> moves;
   for (; first != last; ++first)
     moves.emplace_back(original(Vertex_handle(first->first)), canonicalize_point(first->second));
-  if (moves.empty()) return 0;
+  for (const auto& m : moves) motion_statistics_.moved += !(m.first->point() == m.second);
+  if (motion_statistics_.moved == 0) return 0;
   auto one_by_one = [&]() {
+    motion_statistics_.one_by_one = motion_statistics_.moved;
     for (const auto& m : moves) move_point(m.first, m.second);
     if (number_of_vertices() != 0 && !is_1_cover()) covering_.try_convert_to_1_sheet(*this);
-    return size_type(moves.size());
+    return motion_statistics_.moved;
   };
   if (!is_1_cover()) return one_by_one();
 
   // Number the vertices (scratch); per vertex the old point, the new one and the lift change.
   std::vector<Vertex_handle> verts;
-  for (auto it = tds_.vertices_begin(); it != tds_.vertices_end(); ++it) {
-    it->scratch() = std::int32_t(verts.size());
-    verts.push_back(it);
-  }
+  verts.reserve(number_of_vertices());
+  for (auto it = tds_.vertices_begin(); it != tds_.vertices_end(); ++it) verts.push_back(it);
   const std::size_t nv = verts.size();
   std::vector<Point> old_point(nv), new_point(nv);
-  std::vector<Offset> shift(nv);
-  std::vector<char> moved(nv, 0);
-  for (std::size_t i = 0; i < nv; ++i) old_point[i] = new_point[i] = verts[i]->point();
-  for (const auto& m : moves) {
-    const std::size_t i = std::size_t(m.first->scratch());
-    new_point[i] = m.second;
-    moved[i] = !(m.second == old_point[i]);
-    Offset s;
-    for (int a = 0; a < 3; ++a) {
-      const double c = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
-      s[a] = int(std::lround(CGAL::to_double(old_point[i][a] - m.second[a]) / c)); // a heuristic only
-    }
-    shift[i] = moved[i] ? s : Offset();
+  std::vector<Offset> shift(nv), target_shift(nv); // the lift change now, and the one wanted
+  std::vector<char> moved(nv, 0), at_old(nv, 0);
+  std::vector<std::size_t> back, batch;
+  std::vector<Cell_handle> around, shifted_cells;
+  for (std::size_t i = 0; i < nv; ++i) {
+    verts[i]->scratch() = std::int32_t(i);
+    old_point[i] = new_point[i] = verts[i]->point();
   }
-  if (std::find(moved.begin(), moved.end(), char(1)) == moved.end()) {
+  auto unnumber = [&]() noexcept {
     for (const Vertex_handle& v : verts) v->scratch() = -1;
-    return 0; // nothing moves
-  }
-  auto shifted = [&](Cell_handle c, std::array<Offset, 4>& o) {
-    for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j) + shift[std::size_t(c->vertex(j)->scratch())];
-    const Offset lo = internal::min_offset(internal::min_offset(o[0], o[1]), internal::min_offset(o[2], o[3]));
-    for (Offset& x : o)
-      if (!internal::fits_cell_offset(x - lo)) return false;
-    return true;
   };
   std::array<Offset, 4> o;
-  for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c)
-    if (!shifted(c, o)) {
-      for (const Vertex_handle& v : verts) v->scratch() = -1;
-      return one_by_one();
-    }
-
-  // 2. Everything in place.
-  for (std::size_t i = 0; i < nv; ++i)
-    if (moved[i]) verts[i]->set_point(new_point[i]);
-  for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c) {
-    shifted(c, o);
-    c->set_offsets(o);
-  }
-
-  const size_type n_moved = size_type(std::count(moved.begin(), moved.end(), char(1)));
-  // A sample of one cell in eight first: when many fail, the full pass and the repair would
-  // cost more than a rebuild.
-  std::size_t sampled = 0, failed = 0, index = 0;
-  for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c, ++index)
-    if ((index & 7u) == 0) {
-      ++sampled;
-      if (!certify_cell(c, true)) ++failed;
-    }
-  if (failed * 50 > sampled && rebuild_keeping_vertices(verts, new_point)) return n_moved;
-
-  // 3-4. Certify; move back the vertices of failing cells until everything holds.
-  std::vector<std::size_t> back;
-  std::vector<char> at_old(nv, 0);
-  auto blame = [&](Cell_handle c) {
-    for (int j = 0; j < 4; ++j) {
-      const std::size_t i = std::size_t(c->vertex(j)->scratch());
-      if (moved[i] && !at_old[i]) {
-        at_old[i] = 1;
-        back.push_back(i);
-      }
-      // The opposite vertices of c's facets take part in its certificate too.
-      const Cell_handle n = c->neighbor(j);
-      const std::size_t m = std::size_t(n->vertex(n->index(c))->scratch());
-      if (moved[m] && !at_old[m]) {
-        at_old[m] = 1;
-        back.push_back(m);
-      }
-    }
+  auto shifted = [&](Cell_handle c, std::array<Offset, 4>& k) {
+    for (int j = 0; j < 4; ++j) k[std::size_t(j)] = c->offset(j) + shift[std::size_t(c->vertex(j)->scratch())];
+    return internal::fits_normalized(k);
   };
-  for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c)
-    if (!certify_cell(c, false)) blame(c);
-  if (back.size() * 8 > nv && rebuild_keeping_vertices(verts, new_point)) return n_moved;
-  std::vector<Cell_handle> around;
-  std::vector<std::size_t> batch;
-  while (!back.empty()) {
-    batch.swap(back);
-    back.clear();
-    around.clear();
-    for (std::size_t i : batch) {
-      const Vertex_handle v = verts[i];
-      const Offset s = shift[i];
-      std::vector<Cell_handle> star;
-      tds_.incident_cells(v, std::back_inserter(star));
-      for (const Cell_handle& c : star) {
-        for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
-        o[std::size_t(c->index(v))] -= s;
-        c->set_offsets(o);
-        around.push_back(c);
+  // Puts every cell and point back as they were, without allocating: every changed cell was
+  // recorded by flips_ before its change.
+  auto restore = [&]() noexcept {
+    flips_.undo(*this);
+    for (std::size_t i = 0; i < nv; ++i) verts[i]->set_point(old_point[i]);
+  };
+  bool in_place = false, undone = false, packable = true;
+  try {
+    for (const auto& m : moves) {
+      const std::size_t i = std::size_t(m.first->scratch());
+      new_point[i] = m.second;
+      moved[i] = !(m.second == old_point[i]);
+      Offset s;
+      for (int a = 0; a < 3; ++a) {
+        const double c = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
+        s[a] = int(std::lround(CGAL::to_double(old_point[i][a] - m.second[a]) / c)); // a heuristic only
       }
-      v->set_point(old_point[i]);
-      shift[i] = Offset();
+      shift[i] = target_shift[i] = moved[i] ? s : Offset();
     }
-    // Recertify the cells around the moved-back vertices and their neighbours (whose facet
-    // tests involve them).
-    const std::size_t n_around = around.size();
-    for (std::size_t a = 0; a < n_around; ++a)
-      for (int j = 0; j < 4; ++j) around.push_back(around[a]->neighbor(j));
-    for (const Cell_handle& c : around)
-      if (!certify_cell(c, true)) blame(c);
-  }
-  for (const Vertex_handle& v : verts) v->scratch() = -1;
+    // Only the cells around vertices that cross a face change offsets.
+    for (std::size_t i = 0; i < nv; ++i)
+      if (shift[i] != Offset()) tds_.incident_cells(verts[i], std::back_inserter(shifted_cells));
+    auto by_address = [](const Cell_handle& x, const Cell_handle& y) { return std::less<const Cell*>()(&*x, &*y); };
+    std::sort(shifted_cells.begin(), shifted_cells.end(), by_address);
+    shifted_cells.erase(std::unique(shifted_cells.begin(), shifted_cells.end()), shifted_cells.end());
+    for (const Cell_handle& c : shifted_cells) packable = packable && shifted(c, o);
 
-  // The geometry changed: count long edges again, insertions are checked from now on.
-  covering_.leave_guarantee(*this, true);
-  refill_grid();
+    if (packable) {
+      // 2. Everything in place. Every change of a cell from here on is recorded first, so
+      // that restore() can put the triangulation back without allocating.
+      flips_.start();
+      in_place = true;
+      for (std::size_t i = 0; i < nv; ++i)
+        if (moved[i]) verts[i]->set_point(new_point[i]);
+      for (const Cell_handle& c : shifted_cells) {
+        shifted(c, o);
+        flips_.will_change(c);
+        c->set_offsets(o);
+      }
+
+      // Moves back the vertices in `back` (and, in cascade, those of cells they turn) until
+      // every cell is positively oriented again; only `mobile` vertices ever move back. With
+      // every vertex back the old triangulation would be restored, so this ends.
+      // A turned cell blames one vertex, the one that moved farthest (the cell is checked
+      // again after that one is back, and blames the next if need be).
+      std::vector<char> mobile = moved;
+      std::vector<double> travel(nv, 0.0);
+      for (std::size_t i = 0; i < nv; ++i)
+        if (moved[i])
+          for (int a = 0; a < 3; ++a) {
+            const double d = CGAL::to_double(new_point[i][a] - old_point[i][a]) +
+                             double(target_shift[i][a]) * CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
+            travel[i] += d * d;
+          }
+      auto blame = [&](Cell_handle c) {
+        std::size_t worst = nv;
+        for (int j = 0; j < 4; ++j) {
+          const std::size_t i = std::size_t(c->vertex(j)->scratch());
+          if (mobile[i] && !at_old[i] && (worst == nv || travel[i] > travel[worst])) worst = i;
+        }
+        if (worst == nv) return; // all its movers are back already (queued in `back`)
+        at_old[worst] = 1;
+        back.push_back(worst);
+      };
+      // The facets whose test involves v: those of its star, each once.
+      auto push_star_facets = [&](Vertex_handle v, const std::vector<Cell_handle>& cells, std::size_t from) {
+        for (std::size_t a = from; a < cells.size(); ++a) {
+          const Cell_handle c = cells[a];
+          const int iv = c->index(v);
+          for (int j = 0; j < 4; ++j)
+            if (j == iv || std::less<const Cell*>()(&*c, &*c->neighbor(j))) flips_.push(c, j);
+        }
+      };
+      auto settle = [&]() {
+        while (!back.empty()) {
+          batch.swap(back);
+          back.clear();
+          around.clear();
+          for (std::size_t i : batch) {
+            const Vertex_handle v = verts[i];
+            const std::size_t first_cell = around.size();
+            tds_.incident_cells(v, std::back_inserter(around));
+            for (std::size_t a = first_cell; a < around.size(); ++a) {
+              const Cell_handle c = around[a];
+              for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
+              o[std::size_t(c->index(v))] -= shift[i];
+              flips_.will_change(c);
+              c->set_offsets(o);
+            }
+            v->set_point(old_point[i]);
+            shift[i] = Offset();
+            push_star_facets(v, around, first_cell); // tested again by the flips
+          }
+          for (const Cell_handle& c : around)
+            if (!is_positively_oriented(c)) blame(c);
+        }
+      };
+
+      // 3-4. One pass over the cells: the orientation of each, and each facet once (towards the
+      // neighbour of higher address). The neighbours of a cell a few steps ahead are fetched
+      // into the cache meanwhile: this pass is bound by memory latency otherwise.
+      std::size_t bad = 0;
+      const auto end = tds_.cells_end();
+      auto ahead = tds_.cells_begin();
+      for (int k = 0; k < 8 && ahead != end; ++k, ++ahead) internal::Flip_repair<Self>::prefetch_neighbours(ahead);
+      for (auto c = tds_.cells_begin(); c != end; ++c) {
+        if (ahead != end) internal::Flip_repair<Self>::prefetch_neighbours(ahead++);
+        if (!is_positively_oriented(c)) blame(c);
+        for (int i = 0; i < 4; ++i)
+          if (std::less<const Cell*>()(&*c, &*c->neighbor(i)) &&
+              !internal::Flip_repair<Self>::is_locally_delaunay(*this, c, i)) {
+            flips_.push(c, i);
+            ++bad;
+          }
+      }
+      settle();
+      motion_statistics_.bad_facets = size_type(bad);
+      std::size_t held = std::size_t(std::count(at_old.begin(), at_old.end(), char(1)));
+      motion_statistics_.held_back = size_type(held);
+      // More bad facets than vertices, or many vertices held back: a rebuild is cheaper (see
+      // doc/dynamic.md for the measurements behind these thresholds).
+      bool flipped = bad <= 4 * nv && held * 16 <= nv && flips_.run(*this, 8 * nv + 64);
+      // The vertices held back then advance one at a time, in rounds: each moves as far
+      // towards its new point as its star allows (the whole way, or 1/2, 1/4, ... of what is
+      // left while it does not cross a face), then the flips make the triangulation Delaunay
+      // again and the next round starts from there. A vertex whose star stays positively
+      // oriented cannot land on another vertex (the cells would overlap). Those not arrived
+      // after the rounds are moved one by one.
+      std::vector<Cell_handle> star;
+      auto try_position = [&](std::size_t i, const Point& p, const Offset& ds) {
+        const Vertex_handle v = verts[i];
+        for (const Cell_handle& c : star) {
+          for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
+          o[std::size_t(c->index(v))] += ds;
+          if (!internal::fits_normalized(o)) return false;
+        }
+        auto apply = [&](const Offset& d) {
+          for (const Cell_handle& c : star) {
+            for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
+            o[std::size_t(c->index(v))] += d;
+            flips_.will_change(c);
+            c->set_offsets(o);
+          }
+        };
+        const Point before = v->point();
+        apply(ds);
+        v->set_point(p);
+        if (std::all_of(star.begin(), star.end(), [&](const Cell_handle& c) { return is_positively_oriented(c); }))
+          return true;
+        apply(-ds);
+        v->set_point(before);
+        return false;
+      };
+      for (int round = 0; flipped && held != 0 && round < 16; ++round) {
+        bool progress = false;
+        for (std::size_t i = 0; i < nv; ++i) {
+          if (!at_old[i]) continue;
+          star.clear();
+          tds_.incident_cells(verts[i], std::back_inserter(star));
+          bool advanced = try_position(i, new_point[i], target_shift[i]);
+          if (advanced) {
+            shift[i] = target_shift[i];
+            at_old[i] = 0;
+            --held;
+          } else if (target_shift[i] == Offset()) { // part of the way (inside the domain)
+            const Point& p = verts[i]->point();
+            const Point& q = new_point[i];
+            for (double t = 0.5; !advanced && t > 1.0 / 64; t /= 2) {
+              const Point m(p.x() + t * (q.x() - p.x()), p.y() + t * (q.y() - p.y()), p.z() + t * (q.z() - p.z()));
+              if (m == p || m == q || canonicalize_point(m) != m) continue;
+              advanced = try_position(i, m, Offset());
+            }
+          }
+          if (!advanced) continue;
+          progress = true;
+          push_star_facets(verts[i], star, 0);
+        }
+        if (!progress) break;
+        flipped = flips_.run(*this, 8 * nv + 64);
+      }
+      motion_statistics_.flips_23 = size_type(flips_.statistics().flips_23);
+      motion_statistics_.flips_32 = size_type(flips_.statistics().flips_32);
+      if (!flipped) {
+        if (rebuild_keeping_vertices(verts, new_point)) { // resets the scratch numbers
+          flips_.forget();                                 // the cells were discarded
+          motion_statistics_.rebuilt = true;
+          return motion_statistics_.moved;
+        }
+        restore();
+        undone = motion_statistics_.undone = true;
+      } else {
+        // The geometry changed: long edges counted again (checked mode from now on), computed
+        // before the flips are committed so that a failure can still undo them. Without a long
+        // edge there is no 2-cycle (two edges joining the same vertices differ by a nonzero
+        // lattice vector, so one is at least c_min/2 long).
+        std::vector<unsigned char> masks;
+        masks.reserve(tds_.number_of_cells());
+        bool any_long = false;
+        for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c)
+          if (!flips_.is_dead(c)) {
+            masks.push_back((unsigned char)(covering_.long_edge_mask(*this, c)));
+            any_long = any_long || masks.back() != 0;
+          }
+        if (any_long && flips_.created_a_two_cycle(*this)) {
+          restore();
+          undone = motion_statistics_.undone = true;
+        } else {
+          flips_.commit(*this);
+          covering_.adopt_long_edges(*this, masks);
+        }
+      }
+    }
+  } catch (...) {
+    if (in_place) restore();
+    unnumber();
+    throw;
+  }
+  unnumber();
+  if (!packable || undone) return one_by_one();
+  grid_.renote(tds_.vertices_begin(), tds_.vertices_end());
   forget_hints();
 
-  // 5. The rest one by one.
-  size_type repaired = 0;
+  // 5. The vertices moved back, one by one.
   for (std::size_t i = 0; i < nv; ++i) {
     if (!at_old[i]) continue;
-    ++repaired;
+    ++motion_statistics_.one_by_one;
     move_point(verts[i], new_point[i]);
   }
-  return repaired;
+  return motion_statistics_.one_by_one;
 }
 
 } // namespace p3dt

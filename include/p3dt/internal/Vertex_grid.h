@@ -49,6 +49,14 @@ public:
       if (first->copy_index() == 0) note(first->point(), first);
   }
 
+  /// Refills the grid (same size) after points moved: no allocation.
+  template <class VertexIt>
+  void renote(VertexIt first, VertexIt last) noexcept {
+    std::fill(buckets_.begin(), buckets_.end(), Vertex_handle());
+    for (; first != last; ++first)
+      if (first->copy_index() == 0) note(first->point(), first);
+  }
+
   template <class Point>
   void note(const Point& p, Vertex_handle v) {
     if (per_axis_ != 0) buckets_[bucket(p)] = v;

@@ -1,0 +1,447 @@
+// p3dt — periodic Delaunay triangulations of the 3D flat torus.
+// SPDX-License-Identifier: MIT
+//
+// Lawson's flips, for the bulk update of a 1-sheeted triangulation whose points moved
+// (move_points): the cells are all positively oriented (a triangulation of the torus), some
+// facets are no longer locally Delaunay; flipping them makes it Delaunay again, at a cost
+// proportional to the number of flips instead of the number of points.
+//
+// A facet abc between the cells abcd and abce whose e lies inside the (perturbed) circumsphere
+// of abcd is flipped
+//  * 2→3 when the segment de crosses the triangle abc: the cells abde, bcde, cade replace them;
+//  * 3→2 when de passes beyond one edge, say ab, and ab has exactly three cells abcd, abce,
+//    abde: the cells acde, bcde replace them.
+// Every new cell is checked positively oriented with the exact lifted predicates before
+// anything changes, so the cells always tile the torus. Each flip replaces the upper side of
+// the lifted five points by the lower one, so flipping ends; in 3D it may end with a facet that
+// is not locally Delaunay and cannot be flipped (its flip needs a 4→4 flip or an edge of degree
+// above 3): run() then returns false and the caller rebuilds or undoes.
+//
+// All happens in the frame of the first cell: the lift of the other cell's opposite vertex is
+// carried over by frame_shift(), the new cells get their offsets from those lifts. A flip whose
+// offsets would not fit the cell word, or whose surrounding cells are not all distinct (possible
+// only in a projection that is not a simplicial complex), counts as unflippable.
+//
+// Undo without allocating: each cell is recorded (vertices, neighbours, offset word) in a
+// journal before a flip changes it, the cells a 3→2 flip drops are kept aside (marked dead by a
+// null vertex 0) instead of deleted, and the cells created are listed. undo() restores the
+// records in reverse order and deletes the created cells; commit() deletes the dead ones.
+#ifndef P3DT_INTERNAL_FLIP_REPAIR_H
+#define P3DT_INTERNAL_FLIP_REPAIR_H
+
+#include <p3dt/internal/Offset_arithmetic.h>
+
+#include <CGAL/enum.h>
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace p3dt {
+namespace internal {
+
+template <class Tr>
+class Flip_repair {
+public:
+  using Tds = typename Tr::Triangulation_data_structure;
+  using Vertex_handle = typename Tds::Vertex_handle;
+  using Cell_handle = typename Tds::Cell_handle;
+  using Point = typename Tr::Point;
+
+  struct Statistics {
+    std::size_t flips_23 = 0, flips_32 = 0, queued = 0;
+  };
+
+  Flip_repair() = default;
+  // Buffers only: a copy starts empty.
+  Flip_repair(const Flip_repair&) {}
+  Flip_repair& operator=(const Flip_repair&) { return *this; }
+
+  void start() {
+    queue_.clear();
+    stuck_.clear();
+    journal_.clear();
+    created_.clear();
+    dead_.clear();
+    new_edges_.clear();
+    stats_ = Statistics();
+  }
+  const Statistics& statistics() const { return stats_; }
+
+  /// Whether the facet i of c is locally Delaunay: the vertex of the neighbour across it lies
+  /// outside c's perturbed circumsphere.
+  static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i) {
+    const auto& pred = tr.geom_traits().lifted_predicates();
+    const Cell_handle n = c->neighbor(i);
+    const int mi = n->index(c);
+    const Point& q = n->vertex(mi)->point();
+    const bool flat = ((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0;
+    if (flat) { // both cells inside the domain: the kernel's filtered predicate first
+      const CGAL::Oriented_side s = typename Tr::Geom_traits::Kernel().side_of_oriented_sphere_3_object()(
+          c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point(), q);
+      if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_NEGATIVE_SIDE;
+    }
+    const Offset kq = tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
+    return pred.side_of_oriented_sphere_perturbed(c->vertex(0)->point(), tr.get_offset(c, 0),
+                                                  c->vertex(1)->point(), tr.get_offset(c, 1),
+                                                  c->vertex(2)->point(), tr.get_offset(c, 2),
+                                                  c->vertex(3)->point(), tr.get_offset(c, 3), q, kq) ==
+           CGAL::ON_NEGATIVE_SIDE;
+  }
+
+  /// Asks for the neighbours of c to be brought into the cache (a pass over all cells is
+  /// bound by the latency of these loads otherwise).
+  static void prefetch_neighbours(Cell_handle c) {
+#if defined(__GNUC__)
+    for (int i = 0; i < 4; ++i) {
+      const char* n = reinterpret_cast<const char*>(&*c->neighbor(i));
+      __builtin_prefetch(n);
+      __builtin_prefetch(n + sizeof(*c) - 1);
+    }
+#else
+    (void)c;
+#endif
+  }
+
+  /// Records c before its caller changes it (its offsets), so that undo() restores it too.
+  void will_change(Cell_handle c) {
+    room(journal_, 1);
+    record(c);
+  }
+
+  void push(Cell_handle c, int i) {
+    queue_.emplace_back(c, i);
+    ++stats_.queued;
+  }
+  bool is_dead(Cell_handle c) const { return c->vertex(0) == Vertex_handle(); }
+
+  /// Flips until every queued facet is locally Delaunay (true), or until none of the facets
+  /// left can be flipped or `max_flips` flips were made (false: the triangulation is valid but
+  /// not Delaunay). Exceptions (memory) leave a valid triangulation that undo() restores.
+  bool run(Tr& tr, std::size_t max_flips) {
+    std::size_t flips = 0;
+    for (;;) {
+      bool progress = false;
+      while (!queue_.empty()) {
+        const std::pair<Cell_handle, int> f = queue_.back();
+        queue_.pop_back();
+        if (is_dead(f.first) || is_locally_delaunay(tr, f.first, f.second)) continue;
+        if (!flip(tr, f.first, f.second)) {
+          stuck_.push_back(f);
+          continue;
+        }
+        progress = true;
+        if (++flips > max_flips) return false;
+      }
+      if (stuck_.empty()) return true;
+      if (!progress) return false;
+      queue_.swap(stuck_); // the flips around them may have made them flippable
+      stuck_.clear();
+    }
+  }
+
+  /// Whether an edge created by a flip joins two vertices that another edge joins with a
+  /// different relative lift (a 2-cycle: the projection is no longer a simplicial complex).
+  /// The moved points' old edges formed a simplicial complex, so only the new edges can.
+  bool created_a_two_cycle(const Tr& tr) {
+    std::vector<Cell_handle> star;
+    for (const New_edge& e : new_edges_) {
+      star.clear();
+      tr.tds().incident_cells(e.u, std::back_inserter(star));
+      bool seen = false;
+      Offset first;
+      for (const Cell_handle& c : star) {
+        if (!c->has_vertex(e.w)) continue;
+        const Offset d = tr.get_offset(c, c->index(e.w)) - tr.get_offset(c, c->index(e.u));
+        if (seen && d != first) return true;
+        seen = true;
+        first = d;
+      }
+    }
+    return false;
+  }
+
+  /// Puts every recorded cell back and deletes the cells the flips created. No allocation.
+  void undo(Tr& tr) noexcept {
+    for (auto r = journal_.rbegin(); r != journal_.rend(); ++r) {
+      for (int j = 0; j < 4; ++j) {
+        r->cell->set_vertex(j, r->vertex[std::size_t(j)]);
+        r->cell->set_neighbor(j, r->neighbor[std::size_t(j)]);
+      }
+      r->cell->set_offset_word(r->word);
+    }
+    for (const Cell_handle& c : created_) tr.tds_.delete_cell(c);
+    // The vertices' incident cells (a rare path: one pass over all cells).
+    for (auto c = tr.tds_.cells_begin(); c != tr.tds_.cells_end(); ++c)
+      for (int j = 0; j < 4; ++j) c->vertex(j)->set_cell(c);
+    start();
+  }
+
+  /// Deletes the cells the 3→2 flips dropped (and not reused): the flips are final.
+  void commit(Tr& tr) noexcept {
+    for (const Record& r : journal_)
+      if (!is_dead(r.cell)) unmark(r.cell);
+    for (const Cell_handle& c : created_)
+      if (!is_dead(c)) unmark(c);
+    for (const Cell_handle& c : dead_) tr.tds_.delete_cell(c);
+    start();
+  }
+
+  /// Forgets everything without touching the cells (they were discarded wholesale).
+  void forget() noexcept { start(); }
+
+private:
+  struct Record {
+    Cell_handle cell;
+    std::array<Vertex_handle, 4> vertex;
+    std::array<Cell_handle, 4> neighbor;
+    std::uint32_t word;
+  };
+  struct New_edge {
+    Vertex_handle u, w;
+  };
+
+  // A cell is recorded once, before its first change: bit 31 of its word (outside the offsets
+  // and the long-edge mask) says it was. Created cells carry the bit from the start.
+  static constexpr std::uint32_t recorded_bit = std::uint32_t(1) << 31;
+  static_assert(long_edge_mask_shift + long_edge_mask_bits <= 31, "the recorded bit is taken");
+  static void mark(Cell_handle c) { c->set_offset_word(c->offset_word() | recorded_bit); }
+  static void unmark(Cell_handle c) { c->set_offset_word(c->offset_word() & ~recorded_bit); }
+
+  void record(Cell_handle c) {
+    if (c->offset_word() & recorded_bit) return;
+    Record r;
+    r.cell = c;
+    for (int j = 0; j < 4; ++j) {
+      r.vertex[std::size_t(j)] = c->vertex(j);
+      r.neighbor[std::size_t(j)] = c->neighbor(j);
+    }
+    r.word = c->offset_word();
+    journal_.push_back(r);
+    mark(c);
+  }
+  template <class V>
+  static void room(V& v, std::size_t k) {
+    if (v.capacity() < v.size() + k) v.reserve(std::max(2 * v.capacity(), v.size() + k));
+  }
+  // Room for one more flip in every buffer, so that recording it cannot throw.
+  void make_room() {
+    room(journal_, 9); // at most nine cells change
+    room(queue_, 6);
+    room(created_, 1);
+    room(new_edges_, 1);
+    room(dead_, 1);
+  }
+
+  static bool all_distinct(const std::array<Cell_handle, 9>& c, std::size_t n) {
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b)
+        if (c[a] == c[b]) return false;
+    return true;
+  }
+
+  // The flip of the facet i of c, if one applies (false: nothing changed).
+  bool flip(Tr& tr, Cell_handle c, int i) {
+    const auto& pred = tr.geom_traits().lifted_predicates();
+    const Cell_handle n = c->neighbor(i);
+    const int mi = n->index(c);
+    const Vertex_handle e = n->vertex(mi);
+    if (e == c->vertex(i)) return false; // d and e the same vertex: the new edge would be a loop
+    std::array<Offset, 4> k;
+    std::array<const Point*, 4> p;
+    for (int j = 0; j < 4; ++j) {
+      k[std::size_t(j)] = tr.get_offset(c, j);
+      p[std::size_t(j)] = &c->vertex(j)->point();
+    }
+    const Offset ke = tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
+    // o[j]: the orientation of c with its vertex j replaced by e (j on the facet).
+    std::array<CGAL::Orientation, 4> o{};
+    int negative = -1, negatives = 0;
+    for (int j = 0; j < 4; ++j) {
+      if (j == i) continue;
+      std::array<const Point*, 4> q = p;
+      std::array<Offset, 4> kq = k;
+      q[std::size_t(j)] = &e->point();
+      kq[std::size_t(j)] = ke;
+      o[std::size_t(j)] = pred.orientation(*q[0], kq[0], *q[1], kq[1], *q[2], kq[2], *q[3], kq[3]);
+      if (o[std::size_t(j)] == CGAL::COPLANAR) return false; // a 4→4 or degenerate flip
+      if (o[std::size_t(j)] == CGAL::NEGATIVE) {
+        negative = j;
+        ++negatives;
+      }
+    }
+    if (negatives == 0) return flip_23(tr, c, i, n, k, ke);
+    if (negatives == 1) return flip_32(tr, c, i, n, negative, k, ke);
+    return false;
+  }
+
+  // c = (.., d at i, ..), n across facet i with e: three cells c[f := e], f on the facet.
+  bool flip_23(Tr& tr, Cell_handle c, int i, Cell_handle n, const std::array<Offset, 4>& k,
+               const Offset& ke) {
+    std::array<int, 3> f;
+    for (int j = 0, t = 0; j < 4; ++j)
+      if (j != i) f[std::size_t(t++)] = j;
+    std::array<Vertex_handle, 4> v;
+    for (int j = 0; j < 4; ++j) v[std::size_t(j)] = c->vertex(j);
+    const Vertex_handle e = n->vertex(n->index(c));
+    std::array<Cell_handle, 3> out_c, out_n; // across c's facet opposite f[t], n's facet opposite f[t]
+    std::array<int, 3> mirror_c, mirror_n;
+    std::array<Cell_handle, 9> all;
+    all[0] = c;
+    all[1] = n;
+    for (std::size_t t = 0; t < 3; ++t) {
+      out_c[t] = c->neighbor(f[t]);
+      out_n[t] = n->neighbor(n->index(v[std::size_t(f[t])]));
+      all[2 + 2 * t] = out_c[t];
+      all[3 + 2 * t] = out_n[t];
+    }
+    if (!all_distinct(all, 8)) return false;
+    std::array<std::array<Offset, 4>, 3> kt;
+    for (std::size_t t = 0; t < 3; ++t) {
+      kt[t] = k;
+      kt[t][std::size_t(f[t])] = ke;
+      if (!fits_normalized(kt[t])) return false;
+    }
+    for (std::size_t t = 0; t < 3; ++t) {
+      mirror_c[t] = out_c[t]->index(c);
+      mirror_n[t] = out_n[t]->index(n);
+    }
+    // Everything that may throw, then the changes.
+    make_room();
+    Cell_handle third;
+    if (!dead_.empty()) {
+      third = dead_.back();
+      dead_.pop_back();
+    } else {
+      third = tr.tds_.create_cell();
+      mark(third);
+      created_.push_back(third);
+    }
+    record(third);
+    for (const Cell_handle& x : {c, n}) record(x);
+    for (std::size_t t = 0; t < 3; ++t) {
+      record(out_c[t]);
+      record(out_n[t]);
+    }
+    const std::array<Cell_handle, 3> T = {c, n, third};
+    for (std::size_t t = 0; t < 3; ++t) {
+      const Cell_handle x = T[t];
+      for (int j = 0; j < 4; ++j) x->set_vertex(j, v[std::size_t(j)]);
+      x->set_vertex(f[t], e);
+      x->set_offsets(kt[t]);
+      mark(x);
+      x->set_neighbor(i, out_n[t]);
+      x->set_neighbor(f[t], out_c[t]);
+      for (std::size_t u = 0; u < 3; ++u)
+        if (u != t) x->set_neighbor(f[u], T[u]);
+      out_c[t]->set_neighbor(mirror_c[t], x);
+      out_n[t]->set_neighbor(mirror_n[t], x);
+    }
+    v[std::size_t(i)]->set_cell(c);
+    e->set_cell(c);
+    for (std::size_t t = 0; t < 3; ++t) v[std::size_t(f[t])]->set_cell(T[(t + 1) % 3]);
+    new_edges_.push_back({v[std::size_t(i)], e});
+    for (std::size_t t = 0; t < 3; ++t) {
+      push(T[t], i);
+      push(T[t], f[t]);
+    }
+    ++stats_.flips_23;
+    return true;
+  }
+
+  // e beyond the edge (f_k, f_l) of the facet, opposite f_0 = `j0`: if that edge has exactly the
+  // three cells c, n and c3 = (d, f_k, f_l, e), they become c[f_k := e] and c[f_l := e].
+  bool flip_32(Tr& tr, Cell_handle c, int i, Cell_handle n, int j0, const std::array<Offset, 4>& k,
+               const Offset& ke) {
+    const Cell_handle c3 = c->neighbor(j0);
+    if (c3 == n || c3 == c) return false;
+    const int m3 = c3->index(c);
+    const Vertex_handle e = n->vertex(n->index(c));
+    if (c3->vertex(m3) != e || tr.get_offset(c3, m3) - tr.frame_shift(c, j0, c3) != ke) return false;
+    std::array<Vertex_handle, 4> v;
+    for (int j = 0; j < 4; ++j) v[std::size_t(j)] = c->vertex(j);
+    if (n->neighbor(n->index(v[std::size_t(j0)])) != c3) return false; // the edge has more cells
+    std::array<int, 2> g; // f_k, f_l
+    for (int j = 0, t = 0; j < 4; ++j)
+      if (j != i && j != j0) g[std::size_t(t++)] = j;
+    // New cell U_t = c[g[t] := e]. Across its slot g[t]: c's facet opposite g[t]; across slot i:
+    // n's facet opposite g[t]; across slot j0: c3's facet opposite g[t]; across the other g: U.
+    std::array<Cell_handle, 2> out_c, out_n, out_3;
+    std::array<int, 2> mirror_c, mirror_n, mirror_3;
+    std::array<Cell_handle, 9> all;
+    all[0] = c;
+    all[1] = n;
+    all[2] = c3;
+    for (std::size_t t = 0; t < 2; ++t) {
+      const Vertex_handle w = v[std::size_t(g[t])];
+      out_c[t] = c->neighbor(g[t]);
+      out_n[t] = n->neighbor(n->index(w));
+      out_3[t] = c3->neighbor(c3->index(w));
+      all[3 + 3 * t] = out_c[t];
+      all[4 + 3 * t] = out_n[t];
+      all[5 + 3 * t] = out_3[t];
+    }
+    if (!all_distinct(all, 9)) return false;
+    std::array<std::array<Offset, 4>, 2> kt;
+    for (std::size_t t = 0; t < 2; ++t) {
+      kt[t] = k;
+      kt[t][std::size_t(g[t])] = ke;
+      if (!fits_normalized(kt[t])) return false;
+    }
+    for (std::size_t t = 0; t < 2; ++t) {
+      mirror_c[t] = out_c[t]->index(c);
+      mirror_n[t] = out_n[t]->index(n);
+      mirror_3[t] = out_3[t]->index(c3);
+    }
+    make_room();
+    for (const Cell_handle& x : {c, n, c3}) record(x);
+    for (std::size_t t = 0; t < 2; ++t) {
+      record(out_c[t]);
+      record(out_n[t]);
+      record(out_3[t]);
+    }
+    const std::array<Cell_handle, 2> U = {c, n};
+    for (std::size_t t = 0; t < 2; ++t) {
+      const Cell_handle x = U[t];
+      for (int j = 0; j < 4; ++j) x->set_vertex(j, v[std::size_t(j)]);
+      x->set_vertex(g[t], e);
+      x->set_offsets(kt[t]);
+      mark(x);
+      x->set_neighbor(g[t], out_c[t]);
+      x->set_neighbor(i, out_n[t]);
+      x->set_neighbor(j0, out_3[t]);
+      x->set_neighbor(g[1 - t], U[1 - t]);
+      out_c[t]->set_neighbor(mirror_c[t], x);
+      out_n[t]->set_neighbor(mirror_n[t], x);
+      out_3[t]->set_neighbor(mirror_3[t], x);
+    }
+    for (int j = 0; j < 4; ++j) c3->set_vertex(j, Vertex_handle()); // dead (vertex 0 tells)
+    dead_.push_back(c3);
+    v[std::size_t(i)]->set_cell(c);
+    v[std::size_t(j0)]->set_cell(c);
+    e->set_cell(c);
+    v[std::size_t(g[0])]->set_cell(n); // U_0 = c lost g[0]
+    v[std::size_t(g[1])]->set_cell(c);
+    for (std::size_t t = 0; t < 2; ++t) {
+      push(U[t], g[t]);
+      push(U[t], i);
+      push(U[t], j0);
+    }
+    ++stats_.flips_32;
+    return true;
+  }
+
+  std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
+  std::vector<Record> journal_;
+  std::vector<Cell_handle> created_, dead_;
+  std::vector<New_edge> new_edges_;
+  Statistics stats_;
+};
+
+} // namespace internal
+} // namespace p3dt
+
+#endif // P3DT_INTERNAL_FLIP_REPAIR_H

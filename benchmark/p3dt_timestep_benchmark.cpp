@@ -70,7 +70,7 @@ double wrap(double x) {
 struct Row {
   std::size_t n;
   double f, bulk, rebuild, cgal;
-  std::size_t one_by_one, bad_facets, flips;
+  std::size_t one_by_one, bad_facets, held_back, flips;
   bool rebuilt;
   std::size_t cells;
 };
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
         const double s = f * d / len;
         new_pts.emplace_back(wrap(p.x() + s * g[0]), wrap(p.y() + s * g[1]), wrap(p.z() + s * g[2]));
       }
-      Row row{n, f, 0, 0, -1, 0, 0, 0, false, 0};
+      Row row{n, f, 0, 0, -1, 0, 0, 0, 0, false, 0};
 
       // p3dt bulk update and rebuild, `repeat` times each (the medians are reported; the old
       // triangulation is built again, untimed, before each update).
@@ -138,6 +138,7 @@ int main(int argc, char** argv) {
         const T::Motion_statistics& ms = t.motion_statistics();
         row.one_by_one = ms.one_by_one;
         row.bad_facets = ms.bad_facets;
+        row.held_back = ms.held_back;
         row.flips = ms.flips_23 + ms.flips_32;
         row.rebuilt = ms.rebuilt;
 
@@ -176,19 +177,20 @@ int main(int argc, char** argv) {
       }
       rows.push_back(row);
       std::cout << std::setprecision(4) << "n=" << n << " f=" << f << ": bulk " << row.bulk << " s ("
-                << row.bad_facets << " bad facets, " << row.flips << " flips, " << row.one_by_one << " moved one by one"
+                << row.bad_facets << " bad facets, " << row.held_back << " held back, " << row.flips << " flips, " << row.one_by_one << " moved one by one"
                 << (row.rebuilt ? ", rebuilt" : "") << "), rebuild " << row.rebuild << " s, CGAL move_point " << row.cgal
                 << " s, rebuild/bulk " << row.rebuild / row.bulk << std::endl;
     }
   }
   std::ostringstream md;
-  md << "| n | displacement (× mean spacing) | p3dt bulk update (s) | facets not locally Delaunay | flips | "
-        "vertices moved one by one | p3dt rebuild (s) | CGAL move_point (s) | rebuild / bulk | CGAL / bulk |\n"
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << "| n | displacement (× mean spacing) | p3dt bulk update (s) | facets not locally Delaunay | "
+        "vertices held back | flips | vertices moved one by one | p3dt rebuild (s) | CGAL move_point (s) | rebuild / bulk | CGAL / bulk |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
     md << std::setprecision(3) << "| " << r.n << " | " << r.f << " | " << r.bulk << " | ";
-    if (r.rebuilt) md << r.bad_facets << " | rebuilt | — | ";
-    else md << r.bad_facets << " | " << r.flips << " | " << r.one_by_one << " | ";
+    md << r.bad_facets << " | " << r.held_back << " | ";
+    if (r.rebuilt) md << "rebuilt | — | ";
+    else md << r.flips << " | " << r.one_by_one << " | ";
     md << r.rebuild << " | ";
     if (r.cgal >= 0) md << r.cgal << " | "; else md << "— | ";
     md << std::setprecision(2) << r.rebuild / r.bulk << " | ";

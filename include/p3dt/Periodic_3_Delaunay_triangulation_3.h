@@ -11,6 +11,7 @@
 #include <p3dt/internal/Initial_lattice.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Tds_gluing.h>
+#include <p3dt/internal/Tds_journal.h>
 #include <p3dt/internal/Vertex_grid.h>
 #include <p3dt/internal/Vertex_removal.h>
 
@@ -178,6 +179,7 @@ public:
   }
   /// Removes all points; the domain stays.
   void clear() {
+    covering_.reset(gt_.covering_sheets()); // the one step that may allocate: first
     tds_.clear();
     init_tds();
     next_projection_test_ = 2;
@@ -553,49 +555,22 @@ private:
   void clear_conflict_marks() noexcept;
   void unmark_vertices() noexcept;
 
-  // What the insertion of a point's copies in the covering changed, until all are in: the
-  // cells the stars replaced are kept (not deleted), and each changed link is recorded, so
-  // that a failure at any copy can put the covering back as it was.
-  struct Insertion_journal {
-    struct Relink {
-      Cell_handle cell;
-      int index;
-      Cell_handle old; // cell->neighbor(index) before
-    };
-    std::vector<Vertex_handle> vertices;
-    std::vector<Cell_handle> created, replaced;
-    std::vector<Relink> relinked;
-    std::vector<std::pair<Vertex_handle, Cell_handle>> vertex_cells; // old vertex->cell()
-    /// Room for one more star, so that recording it cannot throw.
-    void reserve_more(std::size_t facets, std::size_t hole_vertices, std::size_t conflicts) {
-      auto room = [](auto& v, std::size_t k) {
-        if (v.capacity() < v.size() + k) v.reserve(std::max(2 * v.capacity(), v.size() + k));
-      };
-      room(vertices, 1);
-      room(created, facets);
-      room(replaced, conflicts);
-      room(relinked, facets);
-      room(vertex_cells, hole_vertices);
-    }
-    void clear() noexcept {
-      vertices.clear();
-      created.clear();
-      replaced.clear();
-      relinked.clear();
-      vertex_cells.clear();
-    }
-  };
-  Vertex_handle fill_hole(const Point& q, int copy, Vertex_handle original,
-                          Insertion_journal* journal = nullptr);
-  void undo(Insertion_journal& journal) noexcept;
-  void commit(Insertion_journal& journal) noexcept;
+  // What the replacements of stars changed until they are committed or undone: the insertion
+  // of a point's copies in the covering, a removal, a motion (internal/Tds_journal.h).
+  using Journal = internal::Tds_journal<Vertex_handle, Cell_handle>;
+  Vertex_handle fill_hole(const Point& q, int copy, Vertex_handle original, Journal* journal = nullptr,
+                          Vertex_handle reuse = Vertex_handle());
+  void insert_copies(const Point& q, Cell_handle c, const Offset& kq, Vertex_handle reuse);
+  void undo(Journal& journal) noexcept;
+  void commit(Journal& journal) noexcept;
   Cell_handle start_cell(Cell_handle hint) const;
 
   // Removal and motion (Periodic_3_Delaunay_triangulation_3_dynamic.h).
-  bool remove_original(Vertex_handle v, bool keep_object);
+  void replace_original(Vertex_handle v, const Point* q);
+  bool replace_in_1_sheet(Vertex_handle v, const Point* q);
+  void replace_in_covering(Vertex_handle v, const Point* q);
+  Cell_handle start_of_motion(Vertex_handle v, const Point& q) const;
   void stored_copies(Vertex_handle v, std::vector<Vertex_handle>& out) const;
-  void transplant(Vertex_handle from, Vertex_handle to);
-  void after_removal(bool needs_covering);
   bool certify_cell(Cell_handle c, bool all_facets) const;
   bool rebuild_keeping_vertices(const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point);
   internal::Vertex_removal<Self> remover_;
@@ -630,7 +605,7 @@ private:
   std::vector<Vertex_handle> hole_vertices_; // the boundary vertices of the current hole
   std::vector<Edge_slot> edge_slots_;        // their edges, stamped by insertion
   std::uint32_t edge_stamp_ = 0;
-  Insertion_journal journal_;
+  Journal journal_;
 };
 
 /// Writes the domain, the covering state, the points and the cells with their offsets.

@@ -47,7 +47,7 @@ public:
   /// Back to the state of an empty triangulation: the first point starts the covering with
   /// `covering` sheets (the traits' covering_sheets()).
   void reset(const Sheets& covering = {3, 3, 3}) {
-    set_sheets(covering);
+    set_sheets(covering); // may allocate, before anything changes
     mode_ = Covering_mode::covering;
     long_edges_ = 0;
     stay_checked_ = false;
@@ -74,6 +74,12 @@ public:
     const unsigned m = long_edge_mask(tr, c);
     c->set_long_edge_mask(m);
     long_edges_ += std::size_t(popcount6(m));
+  }
+  /// A new cell of a removal's hole: stores its long edges without counting them
+  /// (count_cell() does), for the same reason as prepare_star_cell().
+  void prepare_cell(const Tr& tr, Cell_handle c) const {
+    if (mode_ == Covering_mode::one_sheet_guaranteed) return;
+    c->set_long_edge_mask(long_edge_mask(tr, c));
   }
   /// A cell of an insertion's star: `c` is `parent` with vertex i replaced by the new vertex,
   /// so only the three edges at i are new; the others keep the parent's verdict. Stores the
@@ -331,6 +337,21 @@ public:
     recount_long_edges(tr);
   }
 
+  /// The policy's state in 1 sheet, to put back when a removal or a motion fails after
+  /// leave_guarantee() (the cells are then as they were). The cells' long-edge bits need no
+  /// restoring: the guaranteed mode does not read them, the checked mode kept them exact.
+  struct Policy_state {
+    Covering_mode mode;
+    bool stay_checked;
+    std::size_t long_edges;
+  };
+  Policy_state policy_state() const { return {mode_, stay_checked_, long_edges_}; }
+  void restore(const Policy_state& s) noexcept {
+    mode_ = s.mode;
+    stay_checked_ = s.stay_checked;
+    long_edges_ = s.long_edges;
+  }
+
   /// Restores the mode after the cells were rebuilt wholesale (stream input).
   void set_state(Covering_mode m, const Sheets& h) {
     set_sheets(h);
@@ -375,9 +396,9 @@ private:
   }
 
   void set_sheets(const Sheets& h) {
+    zeta_.resize(std::size_t(number_of_copies(h))); // first: if it throws, nothing changed
     sheets_ = h;
     copies_ = number_of_copies(h);
-    zeta_.resize(std::size_t(copies_));
     for (int i = 0; i < copies_; ++i) zeta_[std::size_t(i)] = internal::copy_shift(i, h);
   }
 

@@ -17,34 +17,119 @@ namespace p3dt {
 
 // ---- Removal ------------------------------------------------------------------------------
 
-// Removes v's point: in 1 sheet its one vertex (then Theorem 2 around the link: a 2-cycle means
-// the caller must go back to the covering), in the covering its 27 copies one after the other
-// — the intermediate sets S'^c ∪ (some copies of v) are those of an insertion of v into S',
-// triangulations by Lemma 3. With keep_object the original's vertex object is left detached
-// (no cells) for transplant(). Returns whether the caller must convert to the covering.
+// Removes v's point and, for a motion (q not null), inserts q with v's vertex object, as one
+// atomic step (strong guarantee: valid and unchanged if it throws, doc/dynamic.md):
+//  1. in 1 sheet: leave the guarantee (put back on failure); under journal_, remove v's vertex,
+//     insert q (checked), then Theorem 2 around the removal's link; commit. If the result is
+//     not a simplicial complex (or the checked insertion says so), undo, lift the
+//     triangulation to the covering (strong) and go on with 2;
+//  2. in the covering: under journal_, remove v's copies one after the other, insert q's copies;
+//     commit. The intermediate sets are those of insertions into S' = S \ {v}: triangulations
+//     by Lemma 3. A failure after the lift of step 1 undoes, then returns to 1 sheet (should that
+//     run out of memory too, the same triangulation stays, stored in the covering);
+//  3. after a commit in the covering, the optional switch to 1 sheet (a failure is absorbed).
+// Nothing is deleted before the commit: the replaced cells and the removed copies are kept
+// detached, so that the undo re-glues them without allocating. The caller has made sure that
+// v is not the last point and that q is not a vertex.
 template <class Gt, class Tds_>
-bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove_original(Vertex_handle v, bool keep_object) {
-  grid_.forget(v->point(), v);
-  forget_hints();
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_original(Vertex_handle v, const Point* q) {
+  const Point old_point = v->point();
+  const Cell_handle old_cell = v->cell();
+  auto undo_all = [&]() noexcept {
+    undo(journal_);
+    v->set_point(old_point); // a motion reused v's object
+    v->set_cell(old_cell);
+  };
+  auto finish = [&]() noexcept {
+    grid_.forget(old_point, v);
+    if (q != nullptr) grid_.note(*q, v);
+    commit(journal_);
+  };
+  forget_hints(); // no hint may lead a walk into a detached cell
+  const typename internal::Covering_space<Self>::Policy_state before = covering_.policy_state();
+  bool lifted = false;
   if (is_1_cover()) {
-    covering_.leave_guarantee(*this, false);
-    remover_.remove_stored_vertex(*this, v, keep_object);
-    return !remover_.link_is_simplicial(*this);
+    try {
+      covering_.leave_guarantee(*this, false);
+      if (replace_in_1_sheet(v, q)) {
+        finish();
+        return;
+      }
+    } catch (...) {
+      undo_all();
+      covering_.restore(before);
+      throw;
+    }
+    undo_all();
+    try {
+      covering_.convert_to_covering(*this);
+    } catch (...) {
+      covering_.restore(before);
+      throw;
+    }
+    lifted = true;
   }
-  std::vector<Vertex_handle> all;
-  stored_copies(v, all);
-  for (const Vertex_handle& w : all) remover_.remove_stored_vertex(*this, w, keep_object && w == v);
-  return false;
+  try {
+    replace_in_covering(v, q);
+  } catch (...) {
+    undo_all();
+    if (lifted) {
+      try {
+        if (covering_.try_convert_to_1_sheet(*this)) covering_.restore(before);
+      } catch (const std::bad_alloc&) {
+      }
+    }
+    throw;
+  }
+  finish();
+  if (lifted)
+    next_projection_test_ = 2 * number_of_vertices();
+  else
+    leave_covering_if_possible(); // to 1 sheet once no long edge is left; absorbs bad_alloc
 }
 
+// Step 1 of replace_original(), under journal_. Returns whether the result is a simplicial
+// complex; the caller undoes if not.
 template <class Gt, class Tds_>
-void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::after_removal(bool needs_covering) {
-  if (needs_covering) {
-    covering_.convert_to_covering(*this);
-    next_projection_test_ = 2 * number_of_vertices();
-  } else if (!is_1_cover()) {
-    covering_.after_insertion(*this); // to 1 sheet once no long edge is left
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_in_1_sheet(Vertex_handle v, const Point* q) {
+  remover_.remove_stored_vertex(*this, v, q != nullptr, journal_);
+  if (q != nullptr) {
+    const Cell_handle start = start_of_motion(v, *q);
+    Offset kq = get_offset(start, 0);
+    Locate_type lt;
+    int li, lj;
+    const Cell_handle c = walk(*q, kq, start, lt, li, lj);
+    if (lt == VERTEX) throw std::logic_error("p3dt: internal error: a moved point was found twice");
+    if (!find_conflicts(c, *q, kq, covering_.checks_insertions())) return false;
+    fill_hole(*q, 0, Vertex_handle(), &journal_, v);
   }
+  return remover_.link_is_simplicial(*this);
+}
+
+// Where the walk to a moved point starts once v's old cells are detached: the cell of the
+// vertex the grid knows near q (a vertex other than v never points to a detached cell: the
+// removal gave each link vertex a new cell), or a new cell of the hole.
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Cell_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::start_of_motion(Vertex_handle v, const Point& q) const {
+  const Vertex_handle near = grid_.near(q);
+  return near != Vertex_handle() && near != v ? near->cell() : remover_.new_cells().front();
+}
+
+// Step 2 of replace_original(), under journal_.
+template <class Gt, class Tds_>
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_in_covering(Vertex_handle v, const Point* q) {
+  std::vector<Vertex_handle> all;
+  stored_copies(v, all);
+  for (const Vertex_handle& w : all) remover_.remove_stored_vertex(*this, w, q != nullptr && w == v, journal_);
+  if (q == nullptr) return;
+  const Cell_handle start = start_of_motion(v, *q);
+  Offset kq = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
+  Locate_type lt;
+  int li, lj;
+  const Cell_handle c = walk(*q, kq, start, lt, li, lj);
+  if (lt == VERTEX) throw std::logic_error("p3dt: internal error: a moved point was found twice");
+  insert_copies(*q, c, kq, v);
 }
 
 // The 27 stored copies of an original vertex of the covering (v first): each is found by a walk
@@ -73,9 +158,11 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove(Vertex_handle v) {
     clear();
     return;
   }
-  after_removal(remove_original(v, false));
+  replace_original(v, nullptr);
 }
 
+// Each removal is atomic; a failure leaves the removals before it done (in the order of the
+// vertices' addresses) and propagates.
 template <class Gt, class Tds_>
 template <class InputIterator>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::size_type
@@ -91,51 +178,45 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove(InputIterator first, Input
       clear();
       break;
     }
-    after_removal(remove_original(v, false));
+    replace_original(v, nullptr);
   }
-  if (number_of_vertices() != 0 && !is_1_cover()) covering_.try_convert_to_1_sheet(*this);
+  if (number_of_vertices() != 0 && !is_1_cover()) {
+    try {
+      covering_.try_convert_to_1_sheet(*this);
+    } catch (const std::bad_alloc&) { // an optimisation only: the covering stays valid
+    }
+  }
   return size_type(doomed.size());
 }
 
 // ---- Motion -------------------------------------------------------------------------------
 
-// `to` (detached, no cells) takes the place of `from`, which is deleted: cells, copies' links,
-// point and grid entry. Keeps the handle (and the info) of `to`.
-template <class Gt, class Tds_>
-void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::transplant(Vertex_handle from, Vertex_handle to) {
-  if (!is_1_cover()) {
-    std::vector<Vertex_handle> copies;
-    stored_copies(from, copies);
-    for (std::size_t t = 1; t < copies.size(); ++t) copies[t]->set_original_link(to);
-  }
-  std::vector<Cell_handle> cells;
-  tds_.incident_cells(from, std::back_inserter(cells));
-  for (const Cell_handle& c : cells) c->set_vertex(c->index(from), to);
-  to->set_point(from->point());
-  to->set_cell(from->cell());
-  grid_.forget(from->point(), from);
-  grid_.note(to->point(), to);
-  tds_.delete_vertex(from);
-  forget_hints();
-}
-
-// Insert first (v still there), then remove v keeping its object, then let v take the new
-// vertex's place: no intermediate state has a detached vertex while an insertion runs.
+// The removal of v and the insertion of q as one journalled step (replace_original), v's
+// object taking q's place: its handle and info survive, whether the motion succeeds or throws.
 template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_point(Vertex_handle v, const Point& p) {
   v = original(v);
   const Point q = canonicalize_point(p);
   if (q == v->point()) return v;
-  const size_type n = number_of_vertices();
-  const Vertex_handle w = insert(q);
-  if (number_of_vertices() == n) { // q was already a vertex: CGAL's move removes v
+  if (number_of_vertices() == 1) {
+    // The triangulation of one point is its lattice, the same for every point (insert_first):
+    // only the copies' coordinates change.
+    grid_.forget(v->point(), v);
+    for (auto w = tds_.vertices_begin(); w != tds_.vertices_end(); ++w) w->set_point(q);
+    grid_.note(q, v);
+    return v;
+  }
+  Offset lo;
+  Locate_type lt;
+  int li, lj;
+  const Cell_handle c = locate(q, lo, lt, li, lj);
+  if (lt == VERTEX) { // q is already a vertex: CGAL's move removes v
+    const Vertex_handle w = original(c->vertex(li));
     remove(v);
     return w;
   }
-  const bool needs_covering = remove_original(v, true);
-  transplant(w, v);
-  after_removal(needs_covering);
+  replace_original(v, &q);
   return v;
 }
 

@@ -251,33 +251,47 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_in_covering(const Point& q
   Offset kq = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
   Locate_type lt;
   int li, lj;
-  Cell_handle c = walk(q, kq, start, lt, li, lj);
+  const Cell_handle c = walk(q, kq, start, lt, li, lj);
   if (lt == VERTEX) return original(c->vertex(li));
-  std::vector<Vertex_handle>& copies = new_copies_;
-  copies.assign(last_copies_.begin(), last_copies_.end()); // allocates once per covering size
   try {
-    find_conflicts(c, q, kq, false);
-    copies[0] = fill_hole(q, 0, Vertex_handle(), &journal_);
-    for (int copy = 1; copy < covering_.copies(); ++copy) {
-      const Vertex_handle near = last_copies_[std::size_t(copy)];
-      const Vertex_handle ref = near != Vertex_handle() ? near : copies[0];
-      start = ref->cell();
-      // Start in the frame where the reference copy is, shifted to this copy.
-      kq = get_offset(start, start->index(ref)) - covering_.copy_shift_of(ref->copy_index()) +
-           covering_.copy_shift_of(copy);
-      c = walk(q, kq, start, lt, li, lj);
-      find_conflicts(c, q, kq, false);
-      copies[std::size_t(copy)] = fill_hole(q, copy, copies[0], &journal_);
-    }
+    insert_copies(q, c, kq, Vertex_handle());
   } catch (...) {
     undo(journal_);
     throw;
   }
   commit(journal_);
-  last_copies_.swap(copies);
+  last_copies_.swap(new_copies_);
   const Vertex_handle v0 = last_copies_[0];
   leave_covering_if_possible();
   return v0;
+}
+
+// Inserts the copies of q, which is not a vertex, under journal_ (the caller commits or
+// undoes), into new_copies_; copy 0 is in the cell c, at lift kq, and is the vertex object
+// `reuse` if one is given (a motion). The later copies start their walks from the last
+// point's copies, or from copy 0.
+template <class Gt, class Tds_>
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_copies(const Point& q, Cell_handle c,
+                                                                 const Offset& kq, Vertex_handle reuse) {
+  std::vector<Vertex_handle>& copies = new_copies_;
+  if (last_copies_.size() != std::size_t(covering_.copies()))
+    last_copies_.assign(std::size_t(covering_.copies()), Vertex_handle());
+  copies.assign(last_copies_.begin(), last_copies_.end()); // allocates once per covering size
+  find_conflicts(c, q, kq, false);
+  copies[0] = fill_hole(q, 0, Vertex_handle(), &journal_, reuse);
+  for (int copy = 1; copy < covering_.copies(); ++copy) {
+    const Vertex_handle near = last_copies_[std::size_t(copy)];
+    const Vertex_handle ref = near != Vertex_handle() ? near : copies[0];
+    Cell_handle start = ref->cell();
+    // Start in the frame where the reference copy is, shifted to this copy.
+    Offset k = get_offset(start, start->index(ref)) - covering_.copy_shift_of(ref->copy_index()) +
+               covering_.copy_shift_of(copy);
+    Locate_type lt;
+    int li, lj;
+    const Cell_handle cc = walk(q, k, start, lt, li, lj);
+    find_conflicts(cc, q, k, false);
+    copies[std::size_t(copy)] = fill_hole(q, copy, copies[0], &journal_);
+  }
 }
 
 // The switch to 1 sheet after an insertion in the covering: when no long edge is left (the
@@ -506,12 +520,14 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::clear_conflict_marks() noexc
 // predicates of the long-edge test) builds the new vertex and cells off to the side — on
 // failure they are deleted and the triangulation is as it was —, then a step that cannot throw
 // wires them in. With a journal, the replaced cells are kept, not deleted, and every changed
-// link is recorded, so that the whole insertion of a point's copies can be undone.
+// link is recorded, so that the whole insertion of a point's copies can be undone. With
+// `reuse` (a motion, under a journal), the new vertex is that object, detached by the removal
+// of its old point, instead of a new one; the caller puts its point and cell back on undo.
 template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int copy,
-                                                        Vertex_handle original,
-                                                        Insertion_journal* journal) {
+                                                        Vertex_handle original, Journal* journal,
+                                                        Vertex_handle reuse) {
   const internal::Sheets h = number_of_sheets();
   const Offset zeta = covering_.copy_shift_of(copy);
   const std::size_t nf = boundary_.size();
@@ -535,9 +551,9 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
       edge_slots_.assign(nh * nh * 2, Edge_slot());
       edge_stamp_ = 0;
     }
-    if (journal != nullptr) journal->reserve_more(nf, nh, conflicts_.size());
+    if (journal != nullptr) journal->reserve_more(nf, nf, nh, conflicts_.size());
 
-    v = tds_.create_vertex();
+    v = reuse != Vertex_handle() ? reuse : tds_.create_vertex();
     v->set_point(q);
     v->set_copy_index(copy);
     v->set_original_link(original);
@@ -568,7 +584,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
   } catch (...) {
     for (const Cell_handle& nc : new_cells_) tds_.delete_cell(nc);
     new_cells_.clear();
-    if (v != Vertex_handle()) tds_.delete_vertex(v);
+    if (v != Vertex_handle() && v != reuse) tds_.delete_vertex(v);
     for (const Vertex_handle& u : hole_vertices_) u->scratch() = -1;
     clear_conflict_marks();
     throw;
@@ -626,15 +642,16 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
   }
   for (const Cell_handle& c : boundary_cells_) c->tds_data().clear();
   if (journal != nullptr) {
-    journal->vertices.push_back(v);
+    if (v != reuse) journal->created_vertices.push_back(v);
     journal->created.insert(journal->created.end(), new_cells_.begin(), new_cells_.end());
   }
   return v;
 }
 
-// Puts back what the journalled fill_hole() calls changed, newest first.
+// Puts back what the journalled fill_hole() and removal calls changed, newest first. The
+// removed vertices were never detached from the replaced cells: they come back with them.
 template <class Gt, class Tds_>
-void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::undo(Insertion_journal& journal) noexcept {
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::undo(Journal& journal) noexcept {
   for (auto r = journal.relinked.rbegin(); r != journal.relinked.rend(); ++r)
     r->cell->set_neighbor(r->index, r->old);
   for (auto r = journal.vertex_cells.rbegin(); r != journal.vertex_cells.rend(); ++r)
@@ -649,13 +666,14 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::undo(Insertion_journal& jour
     covering_.cell_deleted(c);
     tds_.delete_cell(c);
   }
-  for (const Vertex_handle& v : journal.vertices) tds_.delete_vertex(v);
+  for (const Vertex_handle& v : journal.created_vertices) tds_.delete_vertex(v);
   journal.clear();
 }
 
 template <class Gt, class Tds_>
-void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::commit(Insertion_journal& journal) noexcept {
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::commit(Journal& journal) noexcept {
   for (const Cell_handle& c : journal.replaced) tds_.delete_cell(c);
+  for (const Vertex_handle& v : journal.removed_vertices) tds_.delete_vertex(v);
   journal.clear();
 }
 

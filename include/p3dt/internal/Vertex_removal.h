@@ -10,17 +10,22 @@
 //  3. keep its cells whose perturbed circumsphere contains x: they tile exactly the hole (they
 //     are the conflict region of x in DT(link), which is the star of x) and are the cells of
 //     the Delaunay triangulation of the remaining points there;
-//  4. create them in the data structure (offsets from the lifts), glue them to each other as in
-//     the small triangulation and to the outside across the hole's boundary facets, delete the
-//     star (and x).
-// The covering's long-edge counts follow through cell_created() / cell_deleted(). In 1 sheet
-// the new edges may break the simplicial-complex property: link_is_simplicial() tells, and the
-// caller then goes back to the covering.
+//  4. create them in the data structure (offsets from the lifts), with their long edges, glued
+//     to each other as in the small triangulation and, from their side only, to the outside
+//     across the hole's boundary facets;
+//  5. wire them in: the outside cells' links and the link vertices' cells, under the journal;
+//     the star (and x) are kept, detached, until the caller commits or undoes.
+// Steps 1-4 do everything that can throw (allocations, exact predicates) and change nothing
+// the triangulation holds, only marks that are cleared on failure; step 5 cannot throw. The
+// covering's long-edge total follows through count_cell() / cell_deleted(). In 1 sheet the new
+// edges may break the simplicial-complex property: link_is_simplicial() tells, and the caller
+// then undoes and goes back to the covering.
 #ifndef P3DT_INTERNAL_VERTEX_REMOVAL_H
 #define P3DT_INTERNAL_VERTEX_REMOVAL_H
 
 #include <p3dt/internal/Hole_traits.h>
 #include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Tds_journal.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
@@ -48,19 +53,23 @@ public:
   using Hole_tds = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<Traits>,
                                                         CGAL::Triangulation_cell_base_with_info_3<int, Traits>>;
   using Hole_dt = CGAL::Delaunay_triangulation_3<Traits, Hole_tds>;
+  using Journal = Tds_journal<Vertex_handle, Cell_handle>;
 
   Vertex_removal() = default;
   // Buffers only: a copy starts empty.
   Vertex_removal(const Vertex_removal&) {}
   Vertex_removal& operator=(const Vertex_removal&) { return *this; }
 
-  /// Removes the stored vertex x from tr (deleting its object unless `keep_object`); see the
-  /// file comment. The link vertices stay available to link_is_simplicial() until the next call.
-  void remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep_object = false);
+  /// Removes the stored vertex x from tr under `journal`; see the file comment. Strong
+  /// guarantee: if it throws, tr and the journal are as they were. x is recorded as a removed
+  /// vertex (deleted by the commit) unless `keep_object`: then the caller owns it (a motion).
+  /// The link vertices stay available to link_is_simplicial() until the next call.
+  void remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep_object, Journal& journal);
 
   /// Theorem 2 around the link of the last removal (1 sheet): no two edges join the same two
   /// vertices with different relative lifts. All new edges join link vertices, so this is the
-  /// only place a 2-cycle can appear.
+  /// only place a 2-cycle can appear. Reads the live cells only (it may run before the commit,
+  /// and after an insertion that followed the removal); changes nothing, even if it throws.
   bool link_is_simplicial(const Tr& tr);
 
   /// The cells the last removal created.
@@ -71,8 +80,11 @@ private:
     std::array<int, 3> key; // sorted link numbers of its vertices
     Cell_handle outside;    // the cell beyond it
     int index;              // the facet's index in `outside`
+    Cell_handle inside;     // the new cell that takes the facet (step 4)
     bool operator<(const Boundary_facet& b) const { return key < b.key; }
   };
+
+  void plan(Tr& tr, Vertex_handle x);
 
   Hole_dt& hole(const Tr& tr) {
     const auto& pred = tr.geom_traits().lifted_predicates();
@@ -102,16 +114,57 @@ private:
 };
 
 template <class Tr>
-void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep_object) {
-  Tds& tds = tr.tds_;
-  const Sheets h = tr.number_of_sheets();
-  const auto& pred = tr.geom_traits().lifted_predicates();
-
-  // 1. The star (breadth-first over the facets through x) and the link.
+void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep_object, Journal& journal) {
   star_.clear();
   link_.clear();
   link_lift_.clear();
   boundary_.clear();
+  created_.clear();
+  try {
+    plan(tr, x);
+    journal.reserve_more(created_.size(), boundary_.size(), link_.size(), star_.size());
+  } catch (...) {
+    for (const Cell_handle& c : star_) c->tds_data().clear();
+    for (const Vertex_handle& u : link_) u->scratch() = -1;
+    for (const Cell_handle& nc : created_) tr.tds_.delete_cell(nc);
+    created_.clear();
+    hole_.reset(); // a CGAL insertion that threw may have left it half-built
+    throw;
+  }
+
+  // 5. From here on nothing allocates or throws.
+  for (const Boundary_facet& b : boundary_) {
+    journal.relinked.push_back({b.outside, b.index, b.outside->neighbor(b.index)});
+    b.outside->set_neighbor(b.index, b.inside);
+  }
+  for (const Vertex_handle& u : link_) {
+    journal.vertex_cells.push_back({u, u->cell()});
+    u->scratch() = -1;
+  }
+  for (const Cell_handle& nc : created_)
+    for (int i = 0; i < 4; ++i) nc->vertex(i)->set_cell(nc);
+  for (const Cell_handle& c : star_) {
+    tr.covering_.cell_deleted(c);
+    journal.replaced.push_back(c);
+  }
+  for (const Cell_handle& nc : created_) {
+    tr.covering_.count_cell(nc);
+    journal.created.push_back(nc);
+  }
+  if (!keep_object) journal.removed_vertices.push_back(x);
+}
+
+// Steps 1-4: everything that can throw. Changes only marks (the star's, cleared before the
+// return; the link vertices' scratch numbers, cleared in step 5) and new cells, which are
+// linked to the outside from their side only.
+template <class Tr>
+void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
+  Tds& tds = tr.tds_;
+  const Sheets h = tr.number_of_sheets();
+  const auto& pred = tr.geom_traits().lifted_predicates();
+
+  // 1. The star (breadth-first over the facets through x) and the link. Each cell and vertex
+  // is recorded before it is marked, so that the caller can always clear the marks.
   star_.push_back(x->cell());
   x->cell()->tds_data().mark_in_conflict();
   Offset frame; // x's lift in the first star cell: the new cells' frame
@@ -127,24 +180,22 @@ void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep
       const Vertex_handle u = c->vertex(j);
       const Offset r = tr.get_offset(c, j) - kx;
       if (u->scratch() < 0) {
-        u->scratch() = std::int32_t(link_.size());
         link_.push_back(u);
         link_lift_.push_back(r);
+        u->scratch() = std::int32_t(link_.size() - 1);
       } else if (link_lift_[std::size_t(u->scratch())] != r) {
-        for (const Vertex_handle& w : link_) w->scratch() = -1;
-        for (const Cell_handle& s : star_) s->tds_data().clear();
         throw std::logic_error("p3dt: internal error: the star of a removed vertex is not a ball");
       }
       key[std::size_t(nk++)] = u->scratch();
       const Cell_handle nb = c->neighbor(j); // the facet opposite j contains x
       if (!nb->tds_data().is_in_conflict()) {
-        nb->tds_data().mark_in_conflict();
         star_.push_back(nb);
+        nb->tds_data().mark_in_conflict();
       }
     }
     std::sort(key.begin(), key.end());
     const Cell_handle out = c->neighbor(ix);
-    boundary_.push_back({key, out, out->index(c)});
+    boundary_.push_back({key, out, out->index(c), Cell_handle()});
   }
   for (const Cell_handle& c : star_) c->tds_data().clear();
   std::sort(boundary_.begin(), boundary_.end());
@@ -178,8 +229,9 @@ void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep
   for (auto d = dt.all_cells_begin(); d != dt.all_cells_end(); ++d)
     if (dt.is_infinite(d)) d->info() = -1;
 
-  // 4. Into the data structure: offsets from the lifts frame + r_u, split into copy and offset.
-  created_.clear();
+  // 4. The new cells: offsets from the lifts frame + r_u, split into copy and offset; their
+  // long edges; their links to each other and to the outside.
+  created_.reserve(kept_.size());
   for (const auto& d : kept_) {
     std::array<Vertex_handle, 4> w;
     std::array<Offset, 4> o;
@@ -190,8 +242,9 @@ void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep
       split(frame + link_lift_[std::size_t(u)], h, zeta, o[std::size_t(i)]);
     }
     const Cell_handle nc = tds.create_cell(w[0], w[1], w[2], w[3]);
-    nc->set_offsets(o);
     created_.push_back(nc);
+    nc->set_offsets(o);
+    tr.covering_.prepare_cell(tr, nc);
   }
   std::size_t matched = 0;
   for (std::size_t n = 0; n < kept_.size(); ++n) {
@@ -209,27 +262,15 @@ void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep
         if (j != i) b.key[std::size_t(nk++)] = d->vertex(j)->point().index;
       std::sort(b.key.begin(), b.key.end());
       const auto it = std::lower_bound(boundary_.begin(), boundary_.end(), b);
-      if (it == boundary_.end() || it->key != b.key)
+      if (it == boundary_.end() || it->key != b.key || it->inside != Cell_handle())
         throw std::logic_error("p3dt: internal error: a removal's new cells do not fit the hole");
       nc->set_neighbor(i, it->outside);
-      it->outside->set_neighbor(it->index, nc);
+      it->inside = nc;
       ++matched;
     }
   }
   if (matched != boundary_.size())
     throw std::logic_error("p3dt: internal error: a removal's new cells do not fill the hole");
-  for (const Cell_handle& nc : created_)
-    for (int i = 0; i < 4; ++i) nc->vertex(i)->set_cell(nc);
-  for (const Vertex_handle& u : link_) u->scratch() = -1;
-  for (const Cell_handle& c : star_) {
-    tr.covering_.cell_deleted(c);
-    tds.delete_cell(c);
-  }
-  for (const Cell_handle& nc : created_) tr.covering_.cell_created(tr, nc);
-  if (keep_object)
-    x->set_cell(Cell_handle());
-  else
-    tds.delete_vertex(x);
 }
 
 template <class Tr>
@@ -241,29 +282,38 @@ bool Vertex_removal<Tr>::link_is_simplicial(const Tr& tr) {
     return true;
   for (const Vertex_handle& u : link_) {
     // The star of u, breadth-first over the facets through u; each neighbour w with its lift
-    // relative to u.
+    // relative to u. A cell is recorded before it is marked, so that the marks can always be
+    // cleared.
     neighbours_.clear();
-    around_.assign(1, u->cell());
-    u->cell()->tds_data().mark_in_conflict();
-    for (std::size_t n = 0; n < around_.size(); ++n) {
-      const Cell_handle c = around_[n];
-      const int iu = c->index(u);
-      const Offset ku = tr.get_offset(c, iu);
-      for (int j = 0; j < 4; ++j) {
-        if (j == iu) continue;
-        if (c->vertex(j) == u) {
-          for (const Cell_handle& a : around_) a->tds_data().clear();
-          return false; // a 1-cycle
-        }
-        neighbours_.push_back({&*c->vertex(j), tr.get_offset(c, j) - ku});
-        const Cell_handle nb = c->neighbor(j);
-        if (!nb->tds_data().is_in_conflict()) {
-          nb->tds_data().mark_in_conflict();
-          around_.push_back(nb);
+    around_.clear();
+    bool one_cycle = false;
+    try {
+      around_.push_back(u->cell());
+      u->cell()->tds_data().mark_in_conflict();
+      for (std::size_t n = 0; n < around_.size() && !one_cycle; ++n) {
+        const Cell_handle c = around_[n];
+        const int iu = c->index(u);
+        const Offset ku = tr.get_offset(c, iu);
+        for (int j = 0; j < 4 && !one_cycle; ++j) {
+          if (j == iu) continue;
+          if (c->vertex(j) == u) {
+            one_cycle = true;
+            break;
+          }
+          neighbours_.push_back({&*c->vertex(j), tr.get_offset(c, j) - ku});
+          const Cell_handle nb = c->neighbor(j);
+          if (!nb->tds_data().is_in_conflict()) {
+            around_.push_back(nb);
+            nb->tds_data().mark_in_conflict();
+          }
         }
       }
+    } catch (...) {
+      for (const Cell_handle& a : around_) a->tds_data().clear();
+      throw;
     }
     for (const Cell_handle& a : around_) a->tds_data().clear();
+    if (one_cycle) return false;
     std::sort(neighbours_.begin(), neighbours_.end());
     for (std::size_t e = 1; e < neighbours_.size(); ++e)
       if (neighbours_[e].w == neighbours_[e - 1].w && neighbours_[e].d != neighbours_[e - 1].d)

@@ -74,11 +74,21 @@ struct Injection_report {
   long completed = 0;  // the operation absorbed the failure and completed
 };
 
+// No check beyond the snapshots.
+struct No_extra_check {
+  template <class Tr>
+  bool operator()(const Tr&, bool) const {
+    return true;
+  }
+};
+
 // Runs `op` on a fresh copy of `base` with the k-th allocation failing, for k = 0, 1, ... until
 // an operation runs without reaching the failing allocation. After each run: valid; if op threw,
-// the same triangulation as `base`; if not, `done(t)` must hold.
-template <class Tr, class Op, class Done>
-Injection_report inject_everywhere(const Tr& base, const Point_ids<>& ids, Op op, Done done) {
+// the same triangulation as `base`; if not, `done(t)` must hold; and `extra(t, threw)` in both
+// cases (handles, info, storage).
+template <class Tr, class Op, class Done, class Extra = No_extra_check>
+Injection_report inject_everywhere(const Tr& base, const Point_ids<>& ids, Op op, Done done,
+                                   Extra extra = Extra()) {
   const Snapshot before = snapshot(base, ids);
   Injection_report r;
   for (long k = 0;; ++k) {
@@ -90,10 +100,14 @@ Injection_report inject_everywhere(const Tr& base, const Point_ids<>& ids, Op op
       op(t);
     } catch (const std::bad_alloc&) {
       threw = true;
+    } catch (...) { // anything else is a failure of the test: report it without injection
+      fault::budget = -1;
+      throw;
     }
     fault::budget = -1;
     const bool fired = fault::fired;
     EXPECT_TRUE(valid(t)) << "allocation #" << k << (threw ? " threw" : " was absorbed");
+    EXPECT_TRUE(extra(t, threw)) << "allocation #" << k << (threw ? " threw" : " was absorbed");
     if (threw) {
       EXPECT_TRUE(snapshot(t, ids) == before) << "allocation #" << k << " threw and left a changed triangulation";
       ++r.unchanged;
@@ -338,6 +352,328 @@ TEST(ExceptionSafety, ThrowingInfoCopy) {
   }
   EXPECT_GE(copies_refused_early, long(pts.size())); // the input copies, then any regrowth
   EXPECT_EQ(assignments_refused, long(pts.size()));
+}
+
+// ---- Removal and motion -------------------------------------------------------------------
+
+// The original vertex of t at p (a linear search: no allocation).
+template <class Tr>
+typename Tr::Vertex_handle vertex_at(const Tr& t, const Point_3& p) {
+  for (auto v = t.unique_vertices_begin(); v != t.unique_vertices_end(); ++v)
+    if (v.base()->point() == p) return v.base();
+  return typename Tr::Vertex_handle();
+}
+
+// The removal of the vertex at p from base must fail atomically — the same triangulation, in
+// the same storage (sheets, guarantee) — or give the reference result.
+Injection_report check_removal(const T& base, const std::vector<Point_3>& pts, const Point_3& p) {
+  const Point_ids<> ids(pts);
+  T reference(base);
+  reference.remove(vertex_at(reference, p));
+  EXPECT_TRUE(valid(reference));
+  const Snapshot expected = snapshot(reference, ids);
+  const bool one_sheet = base.is_1_cover(), guaranteed = base.is_1_cover_guaranteed();
+  return inject_everywhere(
+      base, ids, [&](T& t) { t.remove(vertex_at(t, p)); },
+      [&](const T& t) { return snapshot(t, ids) == expected; },
+      [&](const T& t, bool threw) {
+        return !threw || (t.is_1_cover() == one_sheet && t.is_1_cover_guaranteed() == guaranteed);
+      });
+}
+
+TEST(ExceptionSafety, RemovalInOneGuaranteedSheet) {
+  const std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 21);
+  const T base(pts.begin(), pts.end());
+  ASSERT_TRUE(base.is_1_cover_guaranteed());
+  const Injection_report r = check_removal(base, pts, pts[17]);
+  EXPECT_GT(r.unchanged, 0);
+  EXPECT_EQ(r.completed, 0); // nothing to absorb in 1 sheet
+}
+
+TEST(ExceptionSafety, RemovalInOneCheckedSheet) {
+  const std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 21);
+  T base(pts.begin(), pts.end());
+  base.remove(vertex_at(base, pts[3])); // leaves the guarantee for good
+  ASSERT_TRUE(base.is_1_cover());
+  ASSERT_FALSE(base.is_1_cover_guaranteed());
+  const Injection_report r = check_removal(base, pts, pts[17]);
+  EXPECT_GT(r.unchanged, 0);
+  EXPECT_EQ(r.completed, 0);
+}
+
+// The copies go one after the other under the journal: a failure at a later copy puts the
+// earlier ones back.
+TEST(ExceptionSafety, RemovalInTheCovering) {
+  const std::vector<Point_3> pts = random_dyadic_points(6, unit_cube, 11);
+  const T base(pts.begin(), pts.end());
+  ASSERT_FALSE(base.is_1_cover());
+  const Injection_report r = check_removal(base, pts, pts[2]);
+  EXPECT_GT(r.unchanged, 27);
+}
+
+// A checked 1-sheet state (reached by the simplicial-complex test) and a vertex whose removal
+// breaks the simplicial complex, so that the removal goes back to the covering.
+struct Removal_case {
+  std::vector<Point_3> base;
+  Point_3 doomed;
+};
+
+std::optional<Removal_case> find_removal_back_to_covering() {
+  for (std::uint32_t seed = 1; seed < 200; ++seed) {
+    const std::vector<Point_3> pts = random_dyadic_points(20 + seed % 40, unit_cube, seed);
+    const T t(pts.begin(), pts.end());
+    if (!t.is_1_cover() || t.is_1_cover_guaranteed()) continue;
+    for (const Point_3& p : pts) {
+      T u(t);
+      u.remove(vertex_at(u, p));
+      if (!u.is_1_cover()) return Removal_case{pts, p};
+    }
+  }
+  return std::nullopt;
+}
+
+// A failure before the lift changes nothing; one after it (in the covering) is undone and the
+// covering goes back to 1 sheet: the storage is as before too.
+TEST(ExceptionSafety, RemovalThatGoesBackToTheCovering) {
+  const std::optional<Removal_case> rc = find_removal_back_to_covering();
+  ASSERT_TRUE(rc.has_value()) << "no checked state with a removal that breaks the simplicial complex";
+  const T base(rc->base.begin(), rc->base.end());
+  ASSERT_TRUE(base.is_1_cover());
+  const Injection_report r = check_removal(base, rc->base, rc->doomed);
+  EXPECT_GT(r.unchanged, 27);
+}
+
+// Range removal: each removal is atomic, so a failure leaves a valid triangulation with the
+// removals before it done — in the order of the vertices' addresses, which the range removal
+// uses — and the rest not.
+void check_range_removal(const T& base, const std::vector<Point_3>& pts, const std::vector<Point_3>& doomed,
+                         bool expect_switch = false) {
+  const Point_ids<> ids(pts);
+  T reference(base);
+  {
+    std::vector<T::Vertex_handle> h;
+    for (const Point_3& p : doomed) h.push_back(vertex_at(reference, p));
+    reference.remove(h.begin(), h.end());
+  }
+  const Snapshot expected = snapshot(reference, ids);
+  long points = 0, partial = 0, unchanged = 0, completed = 0;
+  for (long k = 0;; ++k) {
+    T t(base);
+    std::vector<T::Vertex_handle> h;
+    for (const Point_3& p : doomed) h.push_back(vertex_at(t, p));
+    std::vector<T::Vertex_handle> order(h);
+    std::sort(order.begin(), order.end(),
+              [](const T::Vertex_handle& a, const T::Vertex_handle& b) { return std::less<const void*>()(&*a, &*b); });
+    std::vector<Point_3> in_order;
+    for (const T::Vertex_handle& v : order) in_order.push_back(v->point());
+    fault::fired = false;
+    fault::budget = k;
+    bool threw = false;
+    try {
+      t.remove(h.begin(), h.end());
+    } catch (const std::bad_alloc&) {
+      threw = true;
+    }
+    fault::budget = -1;
+    const bool fired = fault::fired;
+    ASSERT_TRUE(valid(t)) << "allocation #" << k;
+    if (threw) {
+      // Which of the doomed points are gone: a prefix of the address order.
+      std::size_t gone = 0;
+      while (gone < in_order.size() && vertex_at(t, in_order[gone]) == T::Vertex_handle()) ++gone;
+      for (std::size_t i = gone; i < in_order.size(); ++i)
+        ASSERT_NE(vertex_at(t, in_order[i]), T::Vertex_handle()) << "allocation #" << k << ": not a prefix";
+      ASSERT_EQ(t.number_of_vertices(), base.number_of_vertices() - gone) << "allocation #" << k;
+      std::vector<Point_3> held;
+      for (auto v = t.unique_vertices_begin(); v != t.unique_vertices_end(); ++v) held.push_back(v.base()->point());
+      const T fresh(held.begin(), held.end());
+      ASSERT_TRUE(snapshot(t, ids) == snapshot(fresh, ids)) << "allocation #" << k;
+      if (gone > 0) ++partial;
+      else ++unchanged;
+    } else {
+      ASSERT_TRUE(snapshot(t, ids) == expected) << "allocation #" << k;
+      if (fired) ++completed;
+    }
+    if (!fired) break;
+    ++points;
+  }
+  std::cout << "[fault injection] " << ::testing::UnitTest::GetInstance()->current_test_info()->name()
+            << ": " << points << " failing allocations, " << unchanged << " left it unchanged, " << partial
+            << " left a prefix of the removals done, " << completed << " absorbed with the operation complete"
+            << std::endl;
+  if (doomed.size() > 1) EXPECT_GT(partial, 0) << "no failure fell after the first removal";
+  EXPECT_GT(unchanged, 0);
+  if (expect_switch) {
+    EXPECT_TRUE(reference.is_1_cover());
+    EXPECT_GT(completed, 0) << "no failure fell inside the switch to 1 sheet";
+  }
+}
+
+TEST(ExceptionSafety, RangeRemovalInOneSheet) {
+  const std::vector<Point_3> pts = random_dyadic_points(300, unit_cube, 61);
+  const T base(pts.begin(), pts.end());
+  ASSERT_TRUE(base.is_1_cover());
+  check_range_removal(base, pts, {pts[1], pts[40], pts[77], pts[150], pts[299]});
+}
+
+// In the covering; the Theorem 2 test at the end may switch to 1 sheet (a failure there is
+// absorbed).
+TEST(ExceptionSafety, RangeRemovalInTheCovering) {
+  const std::vector<Point_3> pts = random_dyadic_points(9, unit_cube, 62);
+  const T base(pts.begin(), pts.end());
+  ASSERT_FALSE(base.is_1_cover());
+  check_range_removal(base, pts, {pts[0], pts[4], pts[7]});
+}
+
+// A covering whose projection stays a simplicial complex after the removals: the Theorem 2
+// test at the end switches to 1 sheet. A failure inside the switch is absorbed (the points are
+// removed, the covering stays). The switch after a single removal (when no long edge is left)
+// absorbs a failure the same way, through the code of InsertionThatSwitchesToOneSheet.
+TEST(ExceptionSafety, RangeRemovalThatSwitchesToOneSheet) {
+  std::optional<std::pair<std::vector<Point_3>, Point_3>> found;
+  for (std::uint32_t seed = 1; seed < 60 && !found; ++seed) {
+    const std::vector<Point_3> pts = random_dyadic_points(40, unit_cube, 700 + seed);
+    T t;
+    for (const Point_3& p : pts) t.insert(p);
+    if (t.is_1_cover()) continue;
+    for (const Point_3& p : pts) {
+      T u(t);
+      const T::Vertex_handle h[1] = {vertex_at(u, p)};
+      u.remove(h, h + 1);
+      if (u.is_1_cover()) {
+        found.emplace(pts, p);
+        break;
+      }
+    }
+  }
+  ASSERT_TRUE(found.has_value()) << "no covering state whose range removal switches to 1 sheet";
+  T base;
+  for (const Point_3& p : found->first) base.insert(p);
+  ASSERT_FALSE(base.is_1_cover());
+  check_range_removal(base, found->first, {found->second}, true);
+}
+
+// move_point(v, q) must fail atomically — v still at its old point — or give the reference,
+// v at q; either way v's handle and its info survive.
+Injection_report check_motion(const T_info& base, const std::vector<Point_3>& pts, std::size_t moved,
+                              const Point_3& q) {
+  const Point_3 p = pts[moved];
+  const Point_ids<> ids(concat(pts, {q}));
+  T_info reference(base);
+  reference.move_point(vertex_at(reference, p), q);
+  EXPECT_TRUE(valid(reference));
+  const Snapshot expected = snapshot(reference, ids);
+  const bool one_sheet = base.is_1_cover(), guaranteed = base.is_1_cover_guaranteed();
+  T_info::Vertex_handle v, returned;
+  return inject_everywhere(
+      base, ids,
+      [&](T_info& t) {
+        v = vertex_at(t, p);
+        returned = T_info::Vertex_handle();
+        returned = t.move_point(v, q);
+      },
+      [&](const T_info& t) { return snapshot(t, ids) == expected; },
+      [&](const T_info& t, bool threw) {
+        if (v->info().value != int(moved)) return false;
+        if (threw)
+          return v->point() == p && vertex_at(t, p) == v && t.is_1_cover() == one_sheet &&
+                 t.is_1_cover_guaranteed() == guaranteed;
+        return returned == v && v->point() == q && vertex_at(t, q) == v && vertex_at(t, p) == T_info::Vertex_handle();
+      });
+}
+
+T_info with_info(const std::vector<Point_3>& pts) {
+  std::vector<std::pair<Point_3, Touchy_info>> input;
+  for (std::size_t i = 0; i < pts.size(); ++i) input.emplace_back(pts[i], Touchy_info(int(i)));
+  return T_info(input.begin(), input.end());
+}
+
+TEST(ExceptionSafety, MotionInOneSheet) {
+  const std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 71);
+  const T_info base = with_info(pts);
+  ASSERT_TRUE(base.is_1_cover_guaranteed());
+  const Injection_report r = check_motion(base, pts, 5, random_dyadic_points(1, unit_cube, 72)[0]);
+  EXPECT_GT(r.unchanged, 0);
+  EXPECT_EQ(r.completed, 0);
+}
+
+TEST(ExceptionSafety, MotionInTheCovering) {
+  const std::vector<Point_3> pts = random_dyadic_points(6, unit_cube, 73);
+  const T_info base = with_info(pts);
+  ASSERT_FALSE(base.is_1_cover());
+  const Injection_report r = check_motion(base, pts, 2, random_dyadic_points(1, unit_cube, 74)[0]);
+  EXPECT_GT(r.unchanged, 2 * 27); // the removed copies, then the inserted ones
+}
+
+// A checked 1-sheet state and a motion whose result is not a simplicial complex in 1 sheet.
+TEST(ExceptionSafety, MotionThatGoesBackToTheCovering) {
+  std::optional<std::pair<std::vector<Point_3>, std::pair<std::size_t, Point_3>>> found;
+  for (std::uint32_t seed = 1; seed < 200 && !found; ++seed) {
+    const std::vector<Point_3> pts = random_dyadic_points(20 + seed % 40, unit_cube, seed);
+    const T t(pts.begin(), pts.end());
+    if (!t.is_1_cover() || t.is_1_cover_guaranteed()) continue;
+    for (std::uint32_t j = 0; j < 20 && !found; ++j) {
+      const Point_3 q = random_dyadic_points(1, unit_cube, 7000 + 31 * seed + j)[0];
+      const std::size_t i = j % pts.size();
+      T u(t);
+      u.move_point(vertex_at(u, pts[i]), q);
+      if (!u.is_1_cover()) found.emplace(pts, std::make_pair(i, q));
+    }
+  }
+  ASSERT_TRUE(found.has_value()) << "no checked state with a motion that breaks the simplicial complex";
+  const T_info base = with_info(found->first);
+  ASSERT_TRUE(base.is_1_cover());
+  const Injection_report r = check_motion(base, found->first, found->second.first, found->second.second);
+  EXPECT_GT(r.unchanged, 2 * 27);
+}
+
+// Onto another vertex: CGAL's meaning, v is removed and that vertex returned.
+TEST(ExceptionSafety, MotionOntoAVertex) {
+  const std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 75);
+  const T base(pts.begin(), pts.end());
+  const Point_ids<> ids(pts);
+  T reference(base);
+  reference.remove(vertex_at(reference, pts[8]));
+  const Snapshot expected = snapshot(reference, ids);
+  T::Vertex_handle returned;
+  const Injection_report r = inject_everywhere(
+      base, ids, [&](T& t) { returned = t.move_point(vertex_at(t, pts[8]), pts[9]); },
+      [&](const T& t) { return snapshot(t, ids) == expected && returned == vertex_at(t, pts[9]); });
+  EXPECT_GT(r.unchanged, 0);
+}
+
+// The one point of a triangulation moves without allocating: its lattice stays.
+TEST(ExceptionSafety, MotionOfTheOnlyPoint) {
+  const Point_3 p(0.25, 0.5, 0.75), q(0.875, 0.125, 0.0625);
+  const std::vector<Point_3> pts{p};
+  const T_info base = with_info(pts);
+  T_info fresh;
+  fresh.insert(q);
+  const Point_ids<> ids(std::vector<Point_3>{p, q});
+  const Snapshot expected = snapshot(fresh, ids);
+  const Injection_report r = inject_everywhere(
+      base, ids, [&](T_info& t) { t.move_point(vertex_at(t, p), q); },
+      [&](const T_info& t) { return snapshot(t, ids) == expected && vertex_at(t, q)->info().value == 0; });
+  EXPECT_EQ(r.points, 0);
+}
+
+// Removal and motion never copy or assign an Info: a type whose copies throw cannot make them
+// fail.
+TEST(ExceptionSafety, RemovalAndMotionCopyNoInfo) {
+  const std::vector<Point_3> pts = random_dyadic_points(30, unit_cube, 51);
+  for (const std::size_t n : {std::size_t(6), pts.size()}) { // the covering, then 1 sheet
+    const std::vector<Point_3> some(pts.begin(), pts.begin() + std::ptrdiff_t(n));
+    T_info t = with_info(some);
+    const Point_3 q = random_dyadic_points(1, unit_cube, 52)[0];
+    info_budget = 0;
+    EXPECT_NO_THROW(t.remove(vertex_at(t, some[1])));
+    const T_info::Vertex_handle v = vertex_at(t, some[2]);
+    EXPECT_NO_THROW(EXPECT_EQ(t.move_point(v, q), v));
+    info_budget = -1;
+    ASSERT_TRUE(valid(t));
+    EXPECT_EQ(v->info().value, 2);
+    EXPECT_EQ(v->point(), q);
+  }
 }
 
 } // namespace

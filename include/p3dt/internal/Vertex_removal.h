@@ -95,6 +95,29 @@ private:
     return *hole_;
   }
 
+  // CGAL's insertion into a small hole (at most 128 boundary facets) records the new cells'
+  // edges in a thread-local table and empties it only at its end: an allocation that throws in
+  // the middle (a new block of cells) would leave stale entries for every later insertion of
+  // the thread, and corrupt or abort them. So the free list gets room for that many cells
+  // before each insertion, and any allocation happens here. (Bigger holes take CGAL's other
+  // path, which keeps no such state; a failure there only spoils this small triangulation,
+  // which is then dropped.)
+  static void make_room_for_a_small_hole(Hole_dt& dt) {
+    constexpr std::size_t room = std::size_t(Hole_tds::maximal_nb_of_facets_of_small_hole);
+    auto& cells = dt.tds().cells();
+    if (cells.capacity() - cells.size() >= room) return;
+    // Each spare cell takes a free slot until a new block comes: at most `room` of them.
+    std::array<typename Hole_dt::Cell_handle, room> spare;
+    std::size_t n = 0;
+    try {
+      while (cells.capacity() - cells.size() + n < room) spare[n++] = dt.tds().create_cell();
+    } catch (...) {
+      for (std::size_t k = 0; k < n; ++k) dt.tds().delete_cell(spare[k]);
+      throw;
+    }
+    for (std::size_t k = 0; k < n; ++k) dt.tds().delete_cell(spare[k]);
+  }
+
   std::unique_ptr<Hole_dt> hole_;
   std::vector<Cell_handle> star_;
   std::vector<Vertex_handle> link_;
@@ -205,6 +228,7 @@ void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
   typename Hole_dt::Vertex_handle last;
   for (std::size_t i = 0; i < link_.size(); ++i) {
     const Hole_point<K> p{link_[i]->point(), link_lift_[i], int(i)};
+    make_room_for_a_small_hole(dt);
     last = dt.insert(p, last == typename Hole_dt::Vertex_handle() ? typename Hole_dt::Cell_handle()
                                                                    : last->cell());
   }

@@ -382,11 +382,15 @@ public:
   /// would break the simplicial complex goes back to the covering (invalidating cell handles);
   /// otherwise it invalidates the cells of v's star. Other vertex handles stay valid. After a
   /// removal, is_1_cover_guaranteed() is false (Lemma 4 only covers supersets): later
-  /// insertions are checked.
+  /// insertions are checked. Strong guarantee: if it throws (std::bad_alloc, or an exact
+  /// predicate), the triangulation is unchanged (a failure in the optional switch to 1 sheet
+  /// afterwards is absorbed).
   void remove(Vertex_handle v);
 
   /// Removes the vertices of a range of Vertex_handles (duplicates allowed); returns how many
   /// were removed. If the result is in the covering, the Theorem 2 test is tried at the end.
+  /// Each removal is atomic: if one throws, the removals before it (in the order of the
+  /// vertices' addresses) are done, and the triangulation is valid.
   template <class InputIterator>
   size_type remove(InputIterator first, InputIterator last);
 
@@ -395,7 +399,8 @@ public:
   /// p is wrapped into the domain with canonicalize_point() (a point that left the box comes
   /// back through the opposite face). If another vertex w already has p, v is removed and w is
   /// returned (CGAL's meaning); otherwise v is returned. Throws std::invalid_argument, with
-  /// nothing changed, for a NaN or infinite coordinate.
+  /// nothing changed, for a NaN or infinite coordinate. Strong guarantee: if it throws, v is
+  /// still at its old point and nothing changed; v's handle and info survive either way.
   Vertex_handle move_point(Vertex_handle v, const Point& p);
 
   /// Bulk update for a time step: moves each vertex of a range of std::pair<Vertex_handle,

@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <new>
 #include <optional>
+#include <random>
 
 namespace fault {
 // -1: no injection. Otherwise the number of allocations still allowed; the next one throws.
@@ -501,7 +502,9 @@ void check_range_removal(const T& base, const std::vector<Point_3>& pts, const s
             << ": " << points << " failing allocations, " << unchanged << " left it unchanged, " << partial
             << " left a prefix of the removals done, " << completed << " absorbed with the operation complete"
             << std::endl;
-  if (doomed.size() > 1) EXPECT_GT(partial, 0) << "no failure fell after the first removal";
+  if (doomed.size() > 1) {
+    EXPECT_GT(partial, 0) << "no failure fell after the first removal";
+  }
   EXPECT_GT(unchanged, 0);
   if (expect_switch) {
     EXPECT_TRUE(reference.is_1_cover());
@@ -674,6 +677,96 @@ TEST(ExceptionSafety, RemovalAndMotionCopyNoInfo) {
     EXPECT_EQ(v->info().value, 2);
     EXPECT_EQ(v->point(), q);
   }
+}
+
+// The bulk update: move_points() on every vertex. Once the points are checked, it fails
+// atomically (every vertex at its old point) or gives the reference — whether it ends by
+// flips, with held-back vertices advancing in rounds, or by the handle-keeping rebuild. (When
+// some vertices would go one by one, each of those moves is atomic on its own: not tested
+// here.)
+struct Bulk_case {
+  std::vector<Point_3> targets; // in the domain, dyadic
+  T_info::Motion_statistics stats;
+};
+
+Bulk_case bulk_targets(const T_info& base, const std::vector<Point_3>& pts, double delta, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  auto r = [&]() { return delta * (double(rng() >> 12) / 1048576.0 * 2 - 1); };
+  auto wrap = [](double x) { return x < 0 ? x + 1 : (x >= 1 ? x - 1 : x); };
+  Bulk_case b;
+  for (const Point_3& p : pts) b.targets.emplace_back(wrap(p.x() + r()), wrap(p.y() + r()), wrap(p.z() + r()));
+  T_info reference(base);
+  std::vector<std::pair<T_info::Vertex_handle, Point_3>> moves;
+  for (std::size_t i = 0; i < pts.size(); ++i) moves.emplace_back(vertex_at(reference, pts[i]), b.targets[i]);
+  reference.move_points(moves.begin(), moves.end());
+  b.stats = reference.motion_statistics();
+  return b;
+}
+
+Injection_report check_bulk(const T_info& base, const std::vector<Point_3>& pts, const Bulk_case& b) {
+  const Point_ids<> ids(concat(pts, b.targets));
+  T_info reference(base);
+  std::vector<std::pair<T_info::Vertex_handle, Point_3>> moves;
+  for (std::size_t i = 0; i < pts.size(); ++i) moves.emplace_back(vertex_at(reference, pts[i]), b.targets[i]);
+  reference.move_points(moves.begin(), moves.end());
+  EXPECT_TRUE(valid(reference));
+  const Snapshot expected = snapshot(reference, ids);
+  std::vector<T_info::Vertex_handle> handles;
+  return inject_everywhere(
+      base, ids,
+      [&](T_info& t) {
+        handles.clear();
+        moves.clear();
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          handles.push_back(vertex_at(t, pts[i]));
+          moves.emplace_back(handles.back(), b.targets[i]);
+        }
+        t.move_points(moves.begin(), moves.end());
+      },
+      [&](const T_info& t) { return snapshot(t, ids) == expected; },
+      [&](const T_info&, bool threw) {
+        for (std::size_t i = 0; i < handles.size(); ++i)
+          if (handles[i]->info().value != int(i) || handles[i]->point() != (threw ? pts[i] : b.targets[i])) return false;
+        return true;
+      });
+}
+
+TEST(ExceptionSafety, BulkUpdateByFlips) {
+  const std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 81);
+  const T_info base = with_info(pts);
+  const Bulk_case b = bulk_targets(base, pts, 1.0 / 1024, 82);
+  ASSERT_FALSE(b.stats.rebuilt || b.stats.undone);
+  ASSERT_GT(b.stats.flips_23 + b.stats.flips_32, 0u);
+  ASSERT_EQ(b.stats.one_by_one, 0u);
+  const Injection_report r = check_bulk(base, pts, b);
+  EXPECT_GT(r.unchanged, 0);
+  EXPECT_EQ(r.completed, 0);
+}
+
+TEST(ExceptionSafety, BulkUpdateWithHeldBackVertices) {
+  const std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 83);
+  const T_info base = with_info(pts);
+  std::optional<Bulk_case> found;
+  for (std::uint32_t seed = 0; seed < 40 && !found; ++seed) {
+    Bulk_case b = bulk_targets(base, pts, 1.0 / 128, 84 + seed);
+    if (b.stats.held_back > 0 && b.stats.one_by_one == 0 && !b.stats.rebuilt && !b.stats.undone) found = b;
+  }
+  ASSERT_TRUE(found.has_value()) << "no update with held-back vertices that all arrive";
+  const Injection_report r = check_bulk(base, pts, *found);
+  EXPECT_GT(r.unchanged, 0);
+  EXPECT_EQ(r.completed, 0);
+}
+
+TEST(ExceptionSafety, BulkUpdateByRebuild) {
+  const std::vector<Point_3> pts = random_dyadic_points(300, unit_cube, 85);
+  const T_info base = with_info(pts);
+  const Bulk_case b = bulk_targets(base, pts, 1.0 / 4, 86);
+  ASSERT_TRUE(b.stats.rebuilt);
+  const Injection_report r = check_bulk(base, pts, b);
+  EXPECT_GT(r.unchanged, 0);
+  // The rebuild's own range insertion absorbs failures of its covering -> 1 sheet switch (a
+  // later insertion switches): those runs complete, with the reference result.
+  EXPECT_LT(r.completed, r.points);
 }
 
 } // namespace

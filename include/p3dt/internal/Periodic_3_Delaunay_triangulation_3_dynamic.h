@@ -385,6 +385,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // A turned cell blames one vertex, the one that moved farthest (the cell is checked
       // again after that one is back, and blames the next if need be).
       std::vector<char> mobile = moved;
+      std::size_t n_held = 0;
+      bool hopeless = false;
       std::vector<double> travel(nv, 0.0);
       for (std::size_t i = 0; i < nv; ++i)
         if (moved[i])
@@ -402,6 +404,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         if (worst == nv) return; // all its movers are back already (queued in `back`)
         at_old[worst] = 1;
         back.push_back(worst);
+        ++n_held;
       };
       // The facets whose test involves v: those of its star, each once.
       auto push_star_facets = [&](Vertex_handle v, const std::vector<Cell_handle>& cells, std::size_t from) {
@@ -413,7 +416,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         }
       };
       auto settle = [&]() {
-        while (!back.empty()) {
+        while (!back.empty() && !hopeless) {
+          hopeless = n_held * 16 > nv; // then rebuild (below)
           batch.swap(back);
           back.clear();
           around.clear();
@@ -440,11 +444,21 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // 3-4. One pass over the cells: the orientation of each, and each facet once (towards the
       // neighbour of higher address). The neighbours of a cell a few steps ahead are fetched
       // into the cache meanwhile: this pass is bound by memory latency otherwise.
-      std::size_t bad = 0;
+      // When the cells seen so far (at least 1/32 of them) promise more than four bad facets
+      // per vertex or more than one turned cell per 32 vertices, the pass stops: the rebuild is
+      // cheaper (doc/dynamic.md has the measurements behind these thresholds; the cascade of
+      // held-back vertices roughly doubles the turned cells, and settle() stops at 1/16).
+      std::size_t bad = 0, seen = 0;
+      const std::size_t n_cells = tds_.number_of_cells();
       const auto end = tds_.cells_end();
       auto ahead = tds_.cells_begin();
       for (int k = 0; k < 8 && ahead != end; ++k, ++ahead) internal::Flip_repair<Self>::prefetch_neighbours(ahead);
-      for (auto c = tds_.cells_begin(); c != end; ++c) {
+      for (auto c = tds_.cells_begin(); c != end; ++c, ++seen) {
+        if ((seen & 1023u) == 1023u && seen * 32 >= n_cells &&
+            (bad * n_cells > 4 * nv * seen || back.size() * 32 * n_cells > nv * seen)) {
+          hopeless = true;
+          break;
+        }
         if (ahead != end) internal::Flip_repair<Self>::prefetch_neighbours(ahead++);
         if (!is_positively_oriented(c)) blame(c);
         for (int i = 0; i < 4; ++i)
@@ -458,9 +472,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       motion_statistics_.bad_facets = size_type(bad);
       std::size_t held = std::size_t(std::count(at_old.begin(), at_old.end(), char(1)));
       motion_statistics_.held_back = size_type(held);
-      // More bad facets than vertices, or many vertices held back: a rebuild is cheaper (see
-      // doc/dynamic.md for the measurements behind these thresholds).
-      bool flipped = bad <= 4 * nv && held * 16 <= nv && flips_.run(*this, 8 * nv + 64);
+      bool flipped = !hopeless && bad <= 4 * nv && held * 16 <= nv && flips_.run(*this, 8 * nv + 64);
       // The vertices held back then advance one at a time, in rounds: each moves as far
       // towards its new point as its star allows (the whole way, or 1/2, 1/4, ... of what is
       // left while it does not cross a face), then the flips make the triangulation Delaunay

@@ -236,6 +236,40 @@ TEST(Move, BulkPerturbedLattice) {
   bulk_steps(unit_cube, jittered, 1.0 / 2048, 79, Path::any, 2);
 }
 
+// Every point of a lattice goes to its lattice point moved by -1, 0 or +1 steps of a finer
+// lattice per coordinate (a new choice at each step, so two points never meet): the moved
+// points are as degenerate as points get (coplanar and cospherical sets everywhere, many flips
+// refused as 4-4, ties decided by the perturbation), over several steps. (When written, the
+// large steps went to the rebuild, some after thousands of flips that got stuck; the small
+// steps on the BCC lattice changed no certificate at all.)
+TEST(Move, BulkMovesOnAFinerLattice) {
+  for (const double step_size : {1.0 / 32, 1.0 / 1024})
+  for (const std::vector<Point_3>& lattice : {cubic_grid(8, unit_cube), bcc_lattice(4, unit_cube)}) {
+    const std::size_t n = lattice.size();
+    Ti t(unit_cube.iso());
+    for (std::size_t i = 0; i < n; ++i) t.insert(lattice[i])->info() = int(i);
+    std::vector<Ti::Vertex_handle> h(n);
+    for (Ti::Vertex_handle v : t.unique_vertex_handles()) h[std::size_t(v->info())] = v;
+    std::mt19937 rng(101);
+    std::vector<Point_3> now = lattice;
+    for (int step = 0; step < 4; ++step) {
+      std::vector<std::pair<Ti::Vertex_handle, Point_3>> moves;
+      for (std::size_t i = 0; i < n; ++i) {
+        auto d = [&]() { return double(int(rng() % 3) - 1) * step_size; };
+        const Point_3 target(lattice[i].x() + d(), lattice[i].y() + d(), lattice[i].z() + d());
+        moves.emplace_back(h[i], target);
+        now[i] = wrapped(target, unit_cube);
+      }
+      t.move_points(moves.begin(), moves.end());
+      ASSERT_TRUE(valid(t)) << "step " << step;
+      ASSERT_EQ(t.number_of_vertices(), n);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(h[i]->point(), now[i]);
+      ASSERT_TRUE(same_as_oracle(canonical_form(t, Point_ids<>(points_by_info(t, n))), oracle_of(now, unit_cube)))
+          << "step " << step;
+    }
+  }
+}
+
 // Small sets with large motions: some updates end where 1 sheet is impossible (rebuild
 // refused, flips undone, every vertex moved one by one), some go through the covering.
 TEST(Move, BulkSmallSetsLargeMotions) {

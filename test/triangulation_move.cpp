@@ -270,6 +270,45 @@ TEST(Move, BulkMovesOnAFinerLattice) {
   }
 }
 
+// Every vertex moves onto the point another one leaves, all at once: a lattice shifted by one
+// spacing (the covering with 2^3 points, 1 sheet with 4^3), and two vertices that swap. No
+// vertex may merge with one that is leaving: all of them survive, each at its new point.
+void shift_all(const std::vector<Point_3>& pts, const std::vector<Point_3>& targets) {
+  const std::size_t n = pts.size();
+  Ti t(unit_cube.iso());
+  for (std::size_t i = 0; i < n; ++i) t.insert(pts[i])->info() = int(i);
+  std::vector<Ti::Vertex_handle> h(n);
+  for (Ti::Vertex_handle v : t.unique_vertex_handles()) h[std::size_t(v->info())] = v;
+  std::vector<std::pair<Ti::Vertex_handle, Point_3>> moves;
+  for (std::size_t i = 0; i < n; ++i) moves.emplace_back(h[i], targets[i]);
+  t.move_points(moves.begin(), moves.end());
+  ASSERT_TRUE(valid(t));
+  ASSERT_EQ(t.number_of_vertices(), n);
+  std::vector<Point_3> now(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    now[i] = wrapped(targets[i], unit_cube);
+    ASSERT_EQ(h[i]->point(), now[i]) << i;
+    ASSERT_EQ(h[i]->info(), int(i));
+  }
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, Point_ids<>(points_by_info(t, n))), oracle_of(now, unit_cube)));
+}
+TEST(Move, BulkOntoPointsBeingLeft) {
+  for (const int k : {2, 4}) {
+    SCOPED_TRACE("lattice " + std::to_string(k) + "^3");
+    const std::vector<Point_3> grid = cubic_grid(k, unit_cube);
+    std::vector<Point_3> shifted;
+    for (const Point_3& p : grid) shifted.emplace_back(p.x() + 1.0 / k, p.y() + 1.0 / k, p.z());
+    shift_all(grid, shifted);
+  }
+  for (const std::size_t n : {std::size_t(5), std::size_t(200)}) { // the covering, 1 sheet
+    SCOPED_TRACE("swap among " + std::to_string(n));
+    const std::vector<Point_3> pts = random_dyadic_points(n, unit_cube, 110);
+    std::vector<Point_3> targets = pts;
+    std::swap(targets[0], targets[1]);
+    shift_all(pts, targets);
+  }
+}
+
 // Small sets with large motions: some updates end where 1 sheet is impossible (rebuild
 // refused, flips undone, every vertex moved one by one), some go through the covering.
 TEST(Move, BulkSmallSetsLargeMotions) {

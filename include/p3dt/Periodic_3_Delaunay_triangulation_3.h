@@ -592,6 +592,7 @@ private:
   Cell_handle start_of_motion(Vertex_handle v, const Point& q) const;
   void stored_copies(Vertex_handle v, std::vector<Vertex_handle>& out) const;
   bool is_positively_oriented(Cell_handle c) const;
+  void move_one_by_one(std::vector<std::pair<Vertex_handle, Point>>& moves);
   bool rebuild_keeping_vertices(const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point);
   internal::Vertex_removal<Self> remover_;
   internal::Flip_repair<Self> flips_;

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <functional>
 #include <iterator>
+#include <map>
+#include <set>
 #include <vector>
 
 namespace p3dt {
@@ -280,6 +282,62 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::rebuild_keeping_vertices(
   return true;
 }
 
+// Moves each vertex of `moves` (targets already wrapped) with move_point(), as if all moved
+// at once: a vertex goes onto a point that another mover still occupies only after that one
+// has left, and a cycle of such vertices (a lattice shifted by one spacing) is broken by sending
+// one of them to a free point on its way first. A vertex listed twice goes to its last target;
+// targets that coincide with each other or with a vertex that stays merge, as in move_point().
+// (The fallback of the bulk update: a std::map is fine here.)
+template <class Gt, class Tds_>
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_one_by_one(std::vector<std::pair<Vertex_handle, Point>>& moves) {
+  std::set<const Vertex*> listed;
+  std::vector<std::pair<Vertex_handle, Point>> todo;
+  for (auto m = moves.rbegin(); m != moves.rend(); ++m)
+    if (listed.insert(&*m->first).second && !(m->first->point() == m->second)) todo.push_back(*m);
+  std::map<Point, std::size_t> leaving; // the point of each mover still to go -> its index
+  for (std::size_t i = 0; i < todo.size(); ++i) leaving[todo[i].first->point()] = i;
+  std::vector<char> done(todo.size(), 0);
+  std::size_t pending = todo.size();
+  auto go = [&](std::size_t i, const Point& q) {
+    leaving.erase(todo[i].first->point());
+    move_point(todo[i].first, q);
+  };
+  while (pending != 0) {
+    bool progress = false;
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      if (done[i]) continue;
+      const auto it = leaving.find(todo[i].second);
+      if (it != leaving.end() && it->second != i) continue; // wait until that one has left
+      go(i, todo[i].second);
+      done[i] = 1;
+      --pending;
+      progress = true;
+    }
+    if (progress || pending == 0) continue;
+    // Only cycles are left: the first pending vertex steps to a free point on its way.
+    const std::size_t i = std::size_t(std::find(done.begin(), done.end(), char(0)) - done.begin());
+    const Point p = todo[i].first->point(), q = todo[i].second;
+    bool stepped = false;
+    for (double t = 0.5; !stepped && t > 0x1p-60; t /= 2) {
+      const Point m = canonicalize_point(
+          Point(p.x() + t * (q.x() - p.x()), p.y() + t * (q.y() - p.y()), p.z() + t * (q.z() - p.z())));
+      Locate_type lt;
+      int li, lj;
+      if (m == p || m == q || leaving.count(m) != 0) continue;
+      locate(m, lt, li, lj);
+      if (lt == VERTEX) continue;
+      go(i, m);
+      leaving[m] = i;
+      stepped = true;
+    }
+    if (!stepped) { // no free point found (cannot happen with doubles this far apart): merge
+      go(i, q);
+      done[i] = 1;
+      --pending;
+    }
+  }
+}
+
 // The bulk update. In 1 sheet:
 //  1. check every new point (wrapped into the domain); choose for each vertex the lift of its
 //     new position nearest to the old one (the motion in the universal cover);
@@ -311,7 +369,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
   if (motion_statistics_.moved == 0) return 0;
   auto one_by_one = [&]() {
     motion_statistics_.one_by_one = motion_statistics_.moved;
-    for (const auto& m : moves) move_point(m.first, m.second);
+    move_one_by_one(moves);
     if (number_of_vertices() != 0 && !is_1_cover()) covering_.try_convert_to_1_sheet(*this);
     return motion_statistics_.moved;
   };
@@ -574,11 +632,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
   forget_hints();
 
   // 5. The vertices moved back, one by one.
-  for (std::size_t i = 0; i < nv; ++i) {
-    if (!at_old[i]) continue;
-    ++motion_statistics_.one_by_one;
-    move_point(verts[i], new_point[i]);
-  }
+  std::vector<std::pair<Vertex_handle, Point>> rest;
+  for (std::size_t i = 0; i < nv; ++i)
+    if (at_old[i]) rest.emplace_back(verts[i], new_point[i]);
+  motion_statistics_.one_by_one = size_type(rest.size());
+  move_one_by_one(rest);
   return motion_statistics_.one_by_one;
 }
 

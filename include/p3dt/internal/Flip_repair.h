@@ -30,6 +30,7 @@
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
 #include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Tds_journal.h>
 
 #include <CGAL/enum.h>
 
@@ -52,7 +53,7 @@ public:
   using Point = typename Tr::Point;
 
   struct Statistics {
-    std::size_t flips_23 = 0, flips_32 = 0, queued = 0;
+    std::size_t flips_23 = 0, flips_32 = 0;
   };
 
   Flip_repair() = default;
@@ -108,13 +109,12 @@ public:
 
   /// Records c before its caller changes it (its offsets), so that undo() restores it too.
   void will_change(Cell_handle c) {
-    room(journal_, 1);
+    reserve_room(journal_, 1);
     record(c);
   }
 
   void push(Cell_handle c, int i) {
     queue_.emplace_back(c, i);
-    ++stats_.queued;
   }
   bool is_dead(Cell_handle c) const { return c->vertex(0) == Vertex_handle(); }
 
@@ -223,17 +223,13 @@ private:
     journal_.push_back(r);
     mark(c);
   }
-  template <class V>
-  static void room(V& v, std::size_t k) {
-    if (v.capacity() < v.size() + k) v.reserve(std::max(2 * v.capacity(), v.size() + k));
-  }
   // Room for one more flip in every buffer, so that recording it cannot throw.
   void make_room() {
-    room(journal_, 9); // at most nine cells change
-    room(queue_, 6);
-    room(created_, 1);
-    room(new_edges_, 1);
-    room(dead_, 1);
+    reserve_room(journal_, 9); // at most nine cells change
+    reserve_room(queue_, 6);
+    reserve_room(created_, 1);
+    reserve_room(new_edges_, 1);
+    reserve_room(dead_, 1);
   }
 
   static bool all_distinct(const std::array<Cell_handle, 9>& c, std::size_t n) {

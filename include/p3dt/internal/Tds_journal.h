@@ -23,6 +23,12 @@
 namespace p3dt {
 namespace internal {
 
+/// Makes room for k more elements in v (doubling), so that the next k push_back cannot throw.
+template <class V>
+void reserve_room(V& v, std::size_t k) {
+  if (v.capacity() < v.size() + k) v.reserve(std::max(2 * v.capacity(), v.size() + k));
+}
+
 template <class Vertex_handle, class Cell_handle>
 struct Tds_journal {
   struct Relink {
@@ -41,15 +47,12 @@ struct Tds_journal {
   /// across `facets` outside facets, `vertices` vertices whose cell() changes, `taken_out`
   /// cells replaced, and one vertex created or removed.
   void reserve_more(std::size_t cells, std::size_t facets, std::size_t vertices, std::size_t taken_out) {
-    auto room = [](auto& v, std::size_t k) {
-      if (v.capacity() < v.size() + k) v.reserve(std::max(2 * v.capacity(), v.size() + k));
-    };
-    room(created_vertices, 1);
-    room(removed_vertices, 1);
-    room(created, cells);
-    room(replaced, taken_out);
-    room(relinked, facets);
-    room(vertex_cells, vertices);
+    reserve_room(created_vertices, 1);
+    reserve_room(removed_vertices, 1);
+    reserve_room(created, cells);
+    reserve_room(replaced, taken_out);
+    reserve_room(relinked, facets);
+    reserve_room(vertex_cells, vertices);
   }
   void clear() noexcept {
     created_vertices.clear();

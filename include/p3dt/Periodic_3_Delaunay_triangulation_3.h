@@ -7,6 +7,7 @@
 #include <p3dt/Periodic_3_offset_3.h>
 #include <p3dt/Periodic_3_triangulation_ds_cell_base_3.h>
 #include <p3dt/Periodic_3_triangulation_ds_vertex_base_3.h>
+#include <p3dt/internal/Cache_hints.h>
 #include <p3dt/internal/Covering_space.h>
 #include <p3dt/internal/Flip_repair.h>
 #include <p3dt/internal/Initial_lattice.h>
@@ -567,7 +568,12 @@ private:
   void leave_covering_if_possible();
 
   // The walk and the Bowyer–Watson steps, in the frame of a cell's stored offsets.
-  Offset frame_shift(Cell_handle c, int i, Cell_handle n) const;
+  Offset frame_shift(Cell_handle c, int i, Cell_handle n) const {
+    if (((c->offset_word() | n->offset_word()) & internal::cell_offsets_field()) == 0)
+      return Offset(); // the common case, inline: neither cell wraps around the torus
+    return wrapped_frame_shift(c, i, n);
+  }
+  Offset wrapped_frame_shift(Cell_handle c, int i, Cell_handle n) const;
   Cell_handle walk(const Point& q, Offset& kq, Cell_handle start, Locate_type& lt, int& li,
                    int& lj) const;
   bool in_conflict(Cell_handle c, const Point& q, const Offset& kq) const;

@@ -93,20 +93,6 @@ public:
            CGAL::ON_NEGATIVE_SIDE;
   }
 
-  /// Asks for the neighbours of c to be brought into the cache (a pass over all cells is
-  /// bound by the latency of these loads otherwise).
-  static void prefetch_neighbours(Cell_handle c) {
-#if defined(__GNUC__)
-    for (int i = 0; i < 4; ++i) {
-      const char* n = reinterpret_cast<const char*>(&*c->neighbor(i));
-      __builtin_prefetch(n);
-      __builtin_prefetch(n + sizeof(*c) - 1);
-    }
-#else
-    (void)c;
-#endif
-  }
-
   /// Records c before its caller changes it (its offsets), so that undo() restores it too.
   void will_change(Cell_handle c) {
     reserve_room(journal_, 1);

@@ -250,7 +250,7 @@ private:
                          std::size_t ref, std::array<std::array<double, 3>, N>& d, double& D,
                          double& E) const {
     D = 0;
-    E = 0;
+    double S = 0; // the largest |t1| + |t2|; E = 2.0001·u·S (monotone, so the same as the max)
     for (std::size_t i = 0; i < N; ++i) {
       if (i == ref) continue;
       for (int a = 0; a < 3; ++a) {
@@ -259,9 +259,10 @@ private:
         const double v = t1 + t2;
         d[i][std::size_t(a)] = v;
         D = std::max(D, std::fabs(v));
-        E = std::max(E, 2.0001 * unit_roundoff * (std::fabs(t1) + std::fabs(t2)));
+        S = std::max(S, std::fabs(t1) + std::fabs(t2));
       }
     }
+    E = 2.0001 * unit_roundoff * S;
     return (D > 1e-60 && D < 1e60) ? 1 : 0;
   }
 

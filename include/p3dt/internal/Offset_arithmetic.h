@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 
 namespace p3dt {
 namespace internal {
@@ -108,6 +109,17 @@ static_assert(long_edge_mask_shift + long_edge_mask_bits <= 32, "cell word overf
 /// Index (0..5) of the edge (i, j) of a cell, i != j.
 constexpr int edge_index(int i, int j) {
   return i > j ? edge_index(j, i) : (i == 0 ? j - 1 : i + j); // 01 02 03 12 13 23 -> 0..5
+}
+
+/// The two vertex indices of a cell other than i and j (i != j), from a table.
+inline std::pair<int, int> other_two(int i, int j) {
+  // Entry 4i+j: a | b << 2 with a < b; the diagonal is unused.
+  static constexpr unsigned char table[16] = {0,  14, 13, 9, //
+                                              14, 0,  12, 8, //
+                                              13, 12, 0,  4, //
+                                              9,  8,  4,  0};
+  const unsigned t = table[4 * i + j];
+  return {int(t & 3u), int(t >> 2)};
 }
 
 inline Offset unpack_offset(std::uint32_t word, int vertex) {

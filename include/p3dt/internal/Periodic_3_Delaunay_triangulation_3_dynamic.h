@@ -510,14 +510,14 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       const std::size_t n_cells = tds_.number_of_cells();
       const auto end = tds_.cells_end();
       auto ahead = tds_.cells_begin();
-      for (int k = 0; k < 8 && ahead != end; ++k, ++ahead) internal::Flip_repair<Self>::prefetch_neighbours(ahead);
+      for (int k = 0; k < 8 && ahead != end; ++k, ++ahead) internal::prefetch_neighbours(ahead);
       for (auto c = tds_.cells_begin(); c != end; ++c, ++seen) {
         if ((seen & 1023u) == 1023u && seen * 32 >= n_cells &&
             (bad * n_cells > 4 * nv * seen || back.size() * 32 * n_cells > nv * seen)) {
           hopeless = true;
           break;
         }
-        if (ahead != end) internal::Flip_repair<Self>::prefetch_neighbours(ahead++);
+        if (ahead != end) internal::prefetch_neighbours(ahead++);
         if (!is_positively_oriented(c)) blame(c);
         for (int i = 0; i < 4; ++i)
           if (std::less<const Cell*>()(&*c, &*c->neighbor(i)) &&

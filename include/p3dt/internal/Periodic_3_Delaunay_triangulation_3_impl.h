@@ -323,12 +323,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::start_cell(Cell_handle hint) cons
 }
 
 // The frame of a cell is the lift given by its stored offsets. Crossing the facet i of c into
-// its neighbour n changes the frame by the difference of a shared vertex's lifts.
+// its neighbour n changes the frame by the difference of a shared vertex's lifts (frame_shift(),
+// inline for the common case where neither cell wraps; this is the other case).
 template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Offset
-Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::frame_shift(Cell_handle c, int i, Cell_handle n) const {
-  if (((c->offset_word() | n->offset_word()) & internal::cell_offsets_field()) == 0)
-    return Offset(); // the common case: neither cell wraps around the torus
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::wrapped_frame_shift(Cell_handle c, int i,
+                                                                   Cell_handle n) const {
   const int iu = (i + 1) & 3;
   const int ju = n->index(c->vertex(iu));
   return internal::scale(n->offset(ju) - c->offset(iu), number_of_sheets());
@@ -344,6 +344,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::walk(const Point& q, Offset& kq, 
   unsigned rnd = 0x2545F491u;
   int came_from = -1;
   for (;;) {
+    internal::prefetch_neighbours(c); // the next cell is one of them
     std::array<const Point*, 4> p;
     std::array<Offset, 4> k;
     for (int i = 0; i < 4; ++i) {
@@ -441,6 +442,7 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::find_conflicts(Cell_handle c
     conflicts_.push_back(c0);
     conflict_lift_.push_back(kq0);
     c0->tds_data().mark_in_conflict();
+    internal::prefetch_neighbours(c0);
     for (std::size_t n = 0; n < conflicts_.size() && ok; ++n) {
       const Cell_handle c = conflicts_[n];
       const Offset kq = conflict_lift_[n];
@@ -461,6 +463,7 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::find_conflicts(Cell_handle c
           conflicts_.push_back(nb);
           conflict_lift_.push_back(kn);
           nb->tds_data().mark_in_conflict();
+          internal::prefetch_neighbours(nb); // tested when nb's turn comes
         } else {
           boundary_cells_.push_back(nb);
           boundary_lift_.push_back(kn);
@@ -557,26 +560,30 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
     v->set_point(q);
     v->set_copy_index(copy);
     v->set_original_link(original);
+    const bool one_sheet = covering_.copies() == 1;
     for (const Boundary_facet& b : boundary_) {
       const Cell_handle c = b.cell;
       const Offset& kq = b.query_lift;
-      std::array<Offset, 4> o;
-      std::array<Vertex_handle, 4> w;
-      for (int j = 0; j < 4; ++j) {
-        if (j == b.index) {
-          w[std::size_t(j)] = v;
-          if (covering_.copies() == 1) {
-            o[std::size_t(j)] = kq;
-          } else {
-            for (int a = 0; a < 3; ++a) o[std::size_t(j)][a] = (kq[a] - zeta[a]) / h[std::size_t(a)];
-          }
+      std::uint32_t word;
+      if (one_sheet && kq.is_null()) {
+        // The new vertex at lift 0, the least one: c's word stays normalised (the usual case).
+        word = c->offset_word() & internal::cell_offsets_field() & ~internal::vertex_offset_mask(b.index);
+      } else {
+        std::array<Offset, 4> o;
+        for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
+        Offset& oq = o[std::size_t(b.index)];
+        if (one_sheet) {
+          oq = kq;
         } else {
-          w[std::size_t(j)] = c->vertex(j);
-          o[std::size_t(j)] = c->offset(j);
+          for (int a = 0; a < 3; ++a) oq[a] = (kq[a] - zeta[a]) / h[std::size_t(a)];
         }
+        word = internal::pack_normalized(o);
       }
-      const std::uint32_t word = internal::pack_normalized(o);
-      const Cell_handle nc = tds_.create_cell(w[0], w[1], w[2], w[3]);
+      // (Selecting each vertex, not overwriting one in an array: that store, read back as a
+      // wider load, stalled store forwarding.)
+      const int i = b.index;
+      const Cell_handle nc = tds_.create_cell(i == 0 ? v : c->vertex(0), i == 1 ? v : c->vertex(1),
+                                              i == 2 ? v : c->vertex(2), i == 3 ? v : c->vertex(3));
       new_cells_.push_back(nc);
       nc->set_offset_word(word);
       covering_.prepare_star_cell(*this, nc, c->long_edge_mask(), b.index);
@@ -618,9 +625,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::fill_hole(const Point& q, int cop
       if (j == i) continue;
       nc->vertex(j)->set_cell(nc);
       // The facet opposite j holds v and the edge (a, b) of the two remaining vertices.
-      int ia = 0;
-      while (ia == i || ia == j) ++ia;
-      const int ib = 6 - i - j - ia;
+      const int ia = internal::other_two(i, j).first, ib = internal::other_two(i, j).second;
       std::size_t ka = std::size_t(nc->vertex(ia)->scratch()), kb = std::size_t(nc->vertex(ib)->scratch());
       if (ka > kb) std::swap(ka, kb);
       Edge_slot& e = edge_slots_[ka * nh + kb];

@@ -285,6 +285,40 @@ TEST(ExceptionSafety, RangeInsertion) {
   EXPECT_GT(partial, 0) << "no failure fell after the first new point";
 }
 
+// Range insertion into the empty triangulation, on the scaffold (internal/Scaffold_lattice.h):
+// until the dummies are out, a failure clears the triangulation, which was empty (unchanged).
+// Below scaffold_removal_after points they go out at the end, so every failure empties it.
+TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
+  const std::vector<Point_3> pts = random_dyadic_points(p3dt::internal::scaffold_min_points + 36, unit_cube, 43);
+  const Point_ids<> ids(pts);
+  T reference;
+  reference.insert(pts.begin(), pts.end());
+  const Snapshot expected = snapshot(reference, ids);
+  long emptied = 0;
+  for (long k = 0;; ++k) {
+    T t;
+    fault::fired = false;
+    fault::budget = k;
+    bool threw = false;
+    try {
+      t.insert(pts.begin(), pts.end());
+    } catch (const std::bad_alloc&) {
+      threw = true;
+    }
+    fault::budget = -1;
+    ASSERT_TRUE(valid(t)) << "allocation #" << k;
+    if (threw) {
+      ASSERT_EQ(t.number_of_vertices(), 0u) << "allocation #" << k;
+      ++emptied;
+    } else {
+      ASSERT_TRUE(snapshot(t, ids) == expected) << "allocation #" << k;
+    }
+    if (!fault::fired) break;
+  }
+  std::cout << "  range insertion on the scaffold: " << emptied << " failing allocations, each left it empty" << std::endl;
+  EXPECT_GT(emptied, 0);
+}
+
 // An Info whose copy throws on demand.
 std::atomic<long> info_budget{-1};
 struct Touchy_info {

@@ -12,6 +12,7 @@
 #include <p3dt/internal/Flip_repair.h>
 #include <p3dt/internal/Initial_lattice.h>
 #include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Scaffold_lattice.h>
 #include <p3dt/internal/Tds_gluing.h>
 #include <p3dt/internal/Tds_journal.h>
 #include <p3dt/internal/Vertex_grid.h>
@@ -562,6 +563,9 @@ private:
   template <class InputIterator, class Progress>
   std::ptrdiff_t insert_range(InputIterator first, InputIterator last, Progress& progress);
   Vertex_handle insert_first(const Point& q);
+  static const std::vector<std::array<int, 4>>& lattice_cube_cut();
+  bool build_scaffold(std::vector<Vertex_handle>& dummies);
+  bool remove_scaffold(std::vector<Vertex_handle>& dummies);
   Vertex_handle build_first_lattice(const Point& q, const std::vector<std::array<int, 4>>& cube,
                                     const internal::Sheets& h, int n);
   Vertex_handle insert_in_covering(const Point& q, Cell_handle hint);
@@ -592,7 +596,7 @@ private:
   Cell_handle start_cell(Cell_handle hint) const;
 
   // Removal and motion (Periodic_3_Delaunay_triangulation_3_dynamic.h).
-  void replace_original(Vertex_handle v, const Point* q);
+  bool replace_original(Vertex_handle v, const Point* q, bool may_lift = true);
   bool replace_in_1_sheet(Vertex_handle v, const Point* q);
   void replace_in_covering(Vertex_handle v, const Point* q);
   Cell_handle start_of_motion(Vertex_handle v, const Point& q) const;

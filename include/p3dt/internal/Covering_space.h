@@ -351,6 +351,25 @@ public:
     }
   }
 
+  /// A 1-sheet triangulation built wholesale (the scaffold of a range insertion,
+  /// Scaffold_lattice.h): one sheet, its long edges counted, and the mode they give. May
+  /// evaluate exact predicates; the caller clears the triangulation if it throws.
+  void adopt_1_sheet(const Tr& tr) {
+    set_sheets({1, 1, 1}); // shrinks: no allocation
+    stay_checked_ = false;
+    mode_ = Covering_mode::one_sheet_checked;
+    recount_long_edges(tr);
+    if (long_edges_ == 0) mode_ = Covering_mode::one_sheet_guaranteed;
+  }
+  /// After the scaffold's removal. The removals left the triangulation checked for good
+  /// (leave_guarantee()), but the points left are the range's own: as after insertions, Lemma 4
+  /// guarantees every later insertion once no long edge is left.
+  void scaffold_removed() noexcept {
+    stay_checked_ = false;
+    if (mode_ == Covering_mode::one_sheet_checked && long_edges_ == 0)
+      mode_ = Covering_mode::one_sheet_guaranteed;
+  }
+
   /// The policy's state in 1 sheet, to put back when a removal or a motion fails after
   /// leave_guarantee() (the cells are then as they were). The cells' long-edge bits need no
   /// restoring: the guaranteed mode does not read them, the checked mode kept them exact.

@@ -32,9 +32,11 @@ namespace p3dt {
 //  3. after a commit in the covering, the optional switch to 1 sheet (a failure is absorbed).
 // Nothing is deleted before the commit: the replaced cells and the removed copies are kept
 // detached, so that the undo re-glues them without allocating. The caller has made sure that
-// v is not the last point and that q is not a vertex.
+// v is not the last point and that q is not a vertex. Without `may_lift`, a step 1 whose result
+// is not a simplicial complex is undone and false returned, the triangulation unchanged.
 template <class Gt, class Tds_>
-void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_original(Vertex_handle v, const Point* q) {
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_original(Vertex_handle v, const Point* q,
+                                                                    bool may_lift) {
   const Point old_point = v->point();
   const Cell_handle old_cell = v->cell();
   auto undo_all = [&]() noexcept {
@@ -55,7 +57,7 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_original(Vertex_hand
       covering_.leave_guarantee(*this, false);
       if (replace_in_1_sheet(v, q)) {
         finish();
-        return;
+        return true;
       }
     } catch (...) {
       undo_all();
@@ -63,6 +65,10 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_original(Vertex_hand
       throw;
     }
     undo_all();
+    if (!may_lift) {
+      covering_.restore(before);
+      return false;
+    }
     try {
       covering_.convert_to_covering(*this);
     } catch (...) {
@@ -88,6 +94,7 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_original(Vertex_hand
     next_projection_test_ = 2 * number_of_vertices();
   else
     leave_covering_if_possible(); // to 1 sheet once no long edge is left; absorbs bad_alloc
+  return true;
 }
 
 // Step 1 of replace_original(), under journal_. Returns whether the result is a simplicial

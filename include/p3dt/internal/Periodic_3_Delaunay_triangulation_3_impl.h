@@ -103,22 +103,55 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
   } else {
     CGAL::spatial_sort(points.begin(), points.end(), static_cast<const K&>(gt_));
   }
-  // Report about a thousand times, and at the end.
+  // Into the empty triangulation, a large range starts on the scaffold, in 1 sheet, instead of
+  // in the covering (internal/Scaffold_lattice.h). Until the dummies are out, a failure clears
+  // the triangulation: it is then as it was, empty. When the points in by then do not make a
+  // simplicial complex without the dummies, it starts over the paper's way, in the covering.
+  std::vector<Vertex_handle> dummies;
+  bool on_scaffold = false;
+  const std::size_t scaffold_until = std::min(points.size(), internal::scaffold_removal_after);
+  // Report about a thousand times, and at the end (not again while starting over).
   const std::size_t every = std::max<std::size_t>(1, (points.size() + 1023) / 1024);
+  std::size_t reported = 0;
   bool cancelled = false;
   Cell_handle hint;
-  for (std::size_t n = 0; n < points.size(); ++n) {
-    if (n % every == 0 && !progress(double(n) / double(points.size()))) {
-      cancelled = true;
-      break;
-    }
-    if constexpr (with_info) {
-      const Vertex_handle v = insert_checked(points[order[n]], hint);
-      v->info() = infos[order[n]];
+  try {
+    on_scaffold = n0 == 0 && points.size() >= internal::scaffold_min_points; // also while it is built
+    if (on_scaffold) on_scaffold = build_scaffold(dummies);
+    for (std::size_t n = 0; n < points.size(); ++n) {
+      if (n % every == 0 && n >= reported) {
+        reported = n + 1;
+        if (!progress(double(n) / double(points.size()))) {
+          cancelled = true;
+          break;
+        }
+      }
+      const Point& p = points[with_info ? order[n] : n];
+      const size_type before = number_of_vertices();
+      const Vertex_handle v = insert_checked(p, hint);
+      if (on_scaffold && number_of_vertices() == before) { // p is a dummy's point: keep it
+        const auto d = std::find(dummies.begin(), dummies.end(), v);
+        if (d != dummies.end()) dummies.erase(d);
+      }
+      if constexpr (with_info) v->info() = infos[order[n]];
       hint = v->cell();
-    } else {
-      hint = insert_checked(points[n], hint)->cell();
+      if (on_scaffold && n + 1 == scaffold_until) {
+        hint = Cell_handle();
+        if (!remove_scaffold(dummies)) {
+          clear();
+          n = std::size_t(-1); // start over (the loop's ++n makes it 0)
+        }
+        on_scaffold = false;
+      }
     }
+    if (on_scaffold) { // cancelled on the scaffold: the dummies go, in 1 sheet or in the covering
+      remove(dummies.begin(), dummies.end());
+      covering_.scaffold_removed();
+      on_scaffold = false;
+    }
+  } catch (...) {
+    if (on_scaffold) clear(); // allocates nothing (the covering's tables keep their capacity)
+    throw;
   }
   if (!is_1_cover() && number_of_vertices() != 0) {
     try {
@@ -189,18 +222,23 @@ typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_first(const Point& q) {
   const internal::Sheets h = number_of_sheets();
   const int n = covering_.copies();
-  // The cut of a lattice box depends only on the perturbation order of its corners and on the
-  // orientations of corner quadruples, the same for every point and every positive edge
-  // lengths (cube or cuboid): computed once, with exact predicates, then reused.
-  static const std::vector<std::array<int, 4>> cube = internal::perturbed_cube_triangulation(
-      typename Gt::Lifted_predicates(), Point(0, 0, 0));
   try {
-    return build_first_lattice(q, cube, h, n);
+    return build_first_lattice(q, lattice_cube_cut(), h, n);
   } catch (...) { // back to the empty triangulation (init_tds() resets the covering too)
     tds_.clear();
     init_tds();
     throw;
   }
+}
+
+// The cut of a lattice box depends only on the perturbation order of its corners and on the
+// orientations of corner quadruples, the same for every point and every positive edge lengths
+// (cube or cuboid): computed once, with exact predicates, then reused.
+template <class Gt, class Tds_>
+const std::vector<std::array<int, 4>>& Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::lattice_cube_cut() {
+  static const std::vector<std::array<int, 4>> cube =
+      internal::perturbed_cube_triangulation(typename Gt::Lifted_predicates(), Point(0, 0, 0));
+  return cube;
 }
 
 template <class Gt, class Tds_>
@@ -237,6 +275,70 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_first_lattice(
   covering_.recount_long_edges(*this);
   last_copies_ = copies_of_q;
   return copies_of_q[0];
+}
+
+// The scaffold of a range insertion into the empty triangulation (internal/Scaffold_lattice.h):
+// the 1-sheet Delaunay triangulation of the m×m×m dummy lattice, every box cut like the first
+// point's lattice cube. Returns false, changing nothing, when the lattice would not be exact.
+// If it throws, the caller clears the triangulation.
+template <class Gt, class Tds_>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<Vertex_handle>& dummies) {
+  constexpr int m = internal::scaffold_per_axis;
+  std::array<FT, 3> lo, c;
+  for (int a = 0; a < 3; ++a) {
+    lo[std::size_t(a)] = domain().min_coord(a);
+    c[std::size_t(a)] = domain().max_coord(a) - domain().min_coord(a);
+  }
+  std::array<std::array<FT, m>, 3> x;
+  if (!internal::scaffold_coordinates(lo, c, x)) return false;
+  const std::vector<std::array<int, 4>>& cube = lattice_cube_cut();
+  auto index = [](int i, int j, int k) { return std::size_t(i + m * (j + m * k)); };
+  dummies.assign(std::size_t(m * m * m), Vertex_handle());
+  for (int k = 0; k < m; ++k)
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) {
+        const Vertex_handle v = tds_.create_vertex();
+        v->set_point(Point(x[0][std::size_t(i)], x[1][std::size_t(j)], x[2][std::size_t(k)]));
+        dummies[index(i, j, k)] = v;
+      }
+  tds_.set_dimension(3);
+  std::vector<Cell_handle> cells;
+  cells.reserve(std::size_t(m * m * m) * cube.size());
+  for (int k = 0; k < m; ++k)
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i)
+        for (const auto& tet : cube) {
+          std::array<Vertex_handle, 4> v;
+          std::array<Offset, 4> o;
+          for (int t = 0; t < 4; ++t) {
+            const Offset g = Offset(i, j, k) + internal::cube_corner(tet[std::size_t(t)]);
+            v[std::size_t(t)] = dummies[index(g[0] % m, g[1] % m, g[2] % m)];
+            o[std::size_t(t)] = Offset(g[0] / m, g[1] / m, g[2] / m);
+          }
+          const Cell_handle cell = tds_.create_cell(v[0], v[1], v[2], v[3]);
+          cell->set_offsets(o);
+          cells.push_back(cell);
+        }
+  internal::glue_cells_along_facets(cells);
+  internal::set_vertex_cells(cells);
+  covering_.adopt_1_sheet(*this);
+  grid_.reserve_for(dummies.size(), tds_.vertices_begin(), tds_.vertices_end());
+  forget_hints();
+  return true;
+}
+
+// Takes the scaffold's dummies out, one atomic removal after the other. Returns false as soon
+// as a removal would leave 1 sheet (the points without the dummies do not project to a
+// simplicial complex yet): the caller then starts over in the covering rather than lift this
+// triangulation and remove the rest there.
+template <class Gt, class Tds_>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove_scaffold(std::vector<Vertex_handle>& dummies) {
+  while (!dummies.empty()) {
+    if (!replace_original(dummies.back(), nullptr, false)) return false; // a range point stays
+    dummies.pop_back();
+  }
+  covering_.scaffold_removed();
+  return true;
 }
 
 // The copies go in one after the other, journalled: if any step throws, the copies already

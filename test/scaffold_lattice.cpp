@@ -1,0 +1,152 @@
+// The scaffold of range insertions into an empty triangulation (internal/Scaffold_lattice.h):
+//  * the dummy lattice is used only where it is exact (scaffold_coordinates());
+//  * whatever path the range takes — dummies out after the whole range or after its first
+//    scaffold_removal_after points, a start over in the covering (a cluster), range points on
+//    dummy points (a lattice containing the scaffold's), infos, a cancelled range, a cuboid —
+//    the result is the oracle's triangulation of the range's points, and no dummy is left.
+
+#include "support/p3dt_helpers.h"
+
+#include <p3dt/internal/Scaffold_lattice.h>
+
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <set>
+#include <utility>
+#include <vector>
+
+namespace {
+
+using namespace p3dt_test;
+using p3dt::internal::scaffold_min_points;
+using p3dt::internal::scaffold_removal_after;
+
+// Every vertex is one of pts (no dummy left), each point once.
+::testing::AssertionResult holds_exactly(const T& t, const std::vector<Point_3>& pts) {
+  std::set<Point_3> want(pts.begin(), pts.end()), have;
+  for (auto v = t.unique_vertices_begin(); v != t.unique_vertices_end(); ++v) {
+    if (!want.count(v.base()->point())) return ::testing::AssertionFailure() << "a vertex at " << v.base()->point() << " is no range point";
+    have.insert(v.base()->point());
+  }
+  if (have.size() != want.size()) return ::testing::AssertionFailure() << have.size() << " of " << want.size() << " points held";
+  return ::testing::AssertionSuccess();
+}
+
+void expect_oracle(const std::vector<Point_3>& pts, const Domain& d) {
+  T t(d.iso());
+  t.insert(pts.begin(), pts.end());
+  ASSERT_TRUE(valid(t));
+  std::vector<Point_3> distinct(pts);
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  EXPECT_TRUE(holds_exactly(t, distinct));
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, distinct), oracle_of(distinct, d)));
+}
+
+TEST(Scaffold, UsedOnlyWhereTheLatticeIsExact) {
+  std::array<std::array<double, 4>, 3> x;
+  ASSERT_TRUE(p3dt::internal::scaffold_coordinates<double>({0, 0, 0}, {1, 1, 1}, x));
+  EXPECT_EQ(x[0], (std::array<double, 4>{0, 0.25, 0.5, 0.75}));
+  ASSERT_TRUE(p3dt::internal::scaffold_coordinates<double>({-50, 0, 1e9}, {100, 500, 1}, x));
+  EXPECT_EQ(x[0], (std::array<double, 4>{-50, -25, 0, 25}));
+  EXPECT_EQ(x[1], (std::array<double, 4>{0, 125, 250, 375}));
+  EXPECT_EQ(x[2], (std::array<double, 4>{1e9, 1e9 + 0.25, 1e9 + 0.5, 1e9 + 0.75}));
+  // 3·(0.1/4) and 0.1 + 1/4 are rounded in double: no scaffold, the covering as before.
+  EXPECT_FALSE(p3dt::internal::scaffold_coordinates<double>({0, 0, 0}, {1, 1, 0.1}, x));
+  EXPECT_FALSE(p3dt::internal::scaffold_coordinates<double>({0.1, 0, 0}, {1, 1, 1}, x));
+}
+
+// Uniform sets from the smallest size with a scaffold to past the early removal, in both test
+// cubes; the sizes just below and at the thresholds are included.
+TEST(Scaffold, RandomRangesMatchTheOracle) {
+  const std::vector<std::size_t> sizes = {scaffold_min_points - 1, scaffold_min_points, 100, 500,
+                                          scaffold_removal_after, scaffold_removal_after + 1, 6000};
+  for (const Domain& d : {unit_cube, big_cube})
+    for (std::size_t n : sizes) {
+      SCOPED_TRACE(d.name() + ", n = " + std::to_string(n));
+      expect_oracle(random_dyadic_points(n, d, 900u + std::uint32_t(n)), d);
+    }
+}
+
+// A cluster: without the dummies its points do not project to a simplicial complex, so the
+// scaffold's removal stops and the range starts over in the covering.
+TEST(Scaffold, ClusterStartsOverInTheCovering) {
+  for (std::size_t n : {scaffold_min_points, std::size_t(300), std::size_t(1000)}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::vector<Point_3> pts = dyadic_cluster(n, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 31u + std::uint32_t(n));
+    expect_oracle(pts, unit_cube);
+    // The oracle says the projection is no simplicial complex, so some removal of a dummy
+    // failed in 1 sheet (a 1-sheet state always is one): the range started over.
+    EXPECT_FALSE(projection_is_simplicial_complex(oracle_of(pts, unit_cube)));
+    T t(unit_cube.iso());
+    t.insert(pts.begin(), pts.end());
+    EXPECT_FALSE(t.is_1_cover());
+  }
+}
+
+// Lattices that contain the scaffold's points (the 8^3 grid holds every dummy of [0,1)^3) and
+// one that does not (a shifted BCC lattice), plus duplicates of dummy points in a random set.
+TEST(Scaffold, RangePointsOnDummyPoints) {
+  expect_oracle(cubic_grid(8, unit_cube), unit_cube);
+  expect_oracle(cubic_grid(4, unit_cube), unit_cube); // exactly the scaffold's points
+  expect_oracle(bcc_lattice(4, big_cube), big_cube);
+  std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 77);
+  for (int i = 0; i < 4; ++i) {
+    pts.emplace_back(0.25 * i, 0.5, 0.75);
+    pts.emplace_back(0.25 * i, 0.5, 0.75); // twice
+  }
+  expect_oracle(shuffled(pts, 5), unit_cube);
+}
+
+// With infos, a range point on a dummy's point keeps its own info.
+TEST(Scaffold, InfosOfPointsOnDummyPoints) {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_3<
+      int, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
+  using Cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
+  using T_info = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Vb, Cb>>;
+  const std::vector<Point_3> pts = cubic_grid(8, unit_cube);
+  std::vector<std::pair<Point_3, int>> input;
+  for (std::size_t i = 0; i < pts.size(); ++i) input.emplace_back(pts[i], int(i));
+  T_info t(input.begin(), input.end());
+  ASSERT_TRUE(t.is_valid());
+  ASSERT_EQ(t.number_of_vertices(), pts.size());
+  for (auto v = t.unique_vertices_begin(); v != t.unique_vertices_end(); ++v)
+    EXPECT_EQ(pts[std::size_t(v.base()->info())], v.base()->point());
+}
+
+// Cancelled on the scaffold (and after it): the points in by then, without dummies.
+TEST(Scaffold, CancelledRange) {
+  const std::vector<Point_3> pts = random_dyadic_points(6000, unit_cube, 4242);
+  for (double stop_at : {0.0, 0.01, 0.3, 0.9}) {
+    SCOPED_TRACE("stopped at " + std::to_string(stop_at));
+    T t;
+    t.insert(pts.begin(), pts.end(), [stop_at](double f) { return f < stop_at; });
+    ASSERT_TRUE(valid(t));
+    std::vector<Point_3> held;
+    for (auto v = t.unique_vertices_begin(); v != t.unique_vertices_end(); ++v) held.push_back(v.base()->point());
+    ASSERT_TRUE(holds_exactly(t, held)); // distinct
+    for (const Point_3& p : held) ASSERT_NE(std::find(pts.begin(), pts.end(), p), pts.end());
+    if (stop_at == 0.0) {
+      EXPECT_EQ(t.number_of_vertices(), 0u);
+    } else {
+      EXPECT_TRUE(same_as_oracle(canonical_form(t, held), oracle_of(held, unit_cube)));
+    }
+  }
+}
+
+// Into a non-empty triangulation there is no scaffold; the result is the same.
+TEST(Scaffold, RangeIntoANonEmptyTriangulation) {
+  const std::vector<Point_3> pts = random_dyadic_points(700, unit_cube, 616);
+  T t;
+  t.insert(pts[0]);
+  t.insert(pts.begin() + 1, pts.end());
+  ASSERT_TRUE(valid(t));
+  EXPECT_TRUE(holds_exactly(t, pts));
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_of(pts, unit_cube)));
+}
+
+}  // namespace

@@ -578,6 +578,7 @@ private:
     return wrapped_frame_shift(c, i, n);
   }
   Offset wrapped_frame_shift(Cell_handle c, int i, Cell_handle n) const;
+  Offset lift_near(const Point& q, int copy, Cell_handle c, int i) const;
   Cell_handle walk(const Point& q, Offset& kq, Cell_handle start, Locate_type& lt, int& li,
                    int& lj) const;
   bool in_conflict(Cell_handle c, const Point& q, const Offset& kq) const;

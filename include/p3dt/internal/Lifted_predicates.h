@@ -87,7 +87,7 @@ public:
     if (k0 == k1 && k0 == k2 && k0 == k3 && k0 == kq)
       return K().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
     const std::array<const Point*, 5> p = {&p0, &p1, &p2, &p3, &q};
-    const std::array<Offset, 5> k = {Offset(), k1 - k0, k2 - k0, k3 - k0, kq - k0};
+    const std::array<Offset, 5> k = {k0 - kq, k1 - kq, k2 - kq, k3 - kq, Offset()}; // relative to q's
     if constexpr (std::is_same_v<FT, double>) {
       const int s = semi_static_side_of_oriented_sphere(p, k);
       if (s != 0) return CGAL::Oriented_side(s);
@@ -245,17 +245,19 @@ private:
   // Returns the certain sign, or 0 for "undecided" (then intervals, then exact arithmetic).
   static constexpr double unit_roundoff = 1.0 / 9007199254740992.0; // 2^-53
 
+  // d[i] = lift i − lift ref, for lifts k relative to ref's (k[ref] = 0).
   template <std::size_t N>
   int lifted_differences(const std::array<const Point*, N>& p, const std::array<Offset, N>& k,
                          std::size_t ref, std::array<std::array<double, 3>, N>& d, double& D,
                          double& E) const {
     D = 0;
     double S = 0; // the largest |t1| + |t2|; E = 2.0001·u·S (monotone, so the same as the max)
+    const Point& r = *p[ref];
     for (std::size_t i = 0; i < N; ++i) {
       if (i == ref) continue;
       for (int a = 0; a < 3; ++a) {
-        const double t1 = (*p[i])[a] - (*p[ref])[a];
-        const double t2 = double(k[i][a] - k[ref][a]) * c_[std::size_t(a)];
+        const double t1 = (*p[i])[a] - r[a];
+        const double t2 = double(k[i][a]) * c_[std::size_t(a)];
         const double v = t1 + t2;
         d[i][std::size_t(a)] = v;
         D = std::max(D, std::fabs(v));

@@ -104,7 +104,7 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_in_1_sheet(Vertex_ha
   remover_.remove_stored_vertex(*this, v, q != nullptr, journal_);
   if (q != nullptr) {
     const Cell_handle start = start_of_motion(v, *q);
-    Offset kq = get_offset(start, 0);
+    Offset kq = lift_near(*q, 0, start, 0);
     Locate_type lt;
     int li, lj;
     const Cell_handle c = walk(*q, kq, start, lt, li, lj);
@@ -133,7 +133,7 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::replace_in_covering(Vertex_h
   for (const Vertex_handle& w : all) remover_.remove_stored_vertex(*this, w, q != nullptr && w == v, journal_);
   if (q == nullptr) return;
   const Cell_handle start = start_of_motion(v, *q);
-  Offset kq = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
+  Offset kq = lift_near(*q, 0, start, 0);
   Locate_type lt;
   int li, lj;
   const Cell_handle c = walk(*q, kq, start, lt, li, lj);

@@ -191,7 +191,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_located(const Point& q, Ce
   if (!is_1_cover()) return insert_in_covering(q, hint);
 
   Cell_handle start = start_cell(hint);
-  Offset kq = get_offset(start, 0);
+  Offset kq = lift_near(q, 0, start, 0);
   Locate_type lt;
   int li, lj;
   const Cell_handle c = walk(q, kq, start, lt, li, lj);
@@ -350,7 +350,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_in_covering(const Point& q
   if (last_copies_.size() != std::size_t(covering_.copies()))
     last_copies_.assign(std::size_t(covering_.copies()), Vertex_handle());
   Cell_handle start = start_cell(hint);
-  Offset kq = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
+  Offset kq = lift_near(q, 0, start, 0);
   Locate_type lt;
   int li, lj;
   const Cell_handle c = walk(q, kq, start, lt, li, lj);
@@ -385,9 +385,8 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_copies(const Point& q
     const Vertex_handle near = last_copies_[std::size_t(copy)];
     const Vertex_handle ref = near != Vertex_handle() ? near : copies[0];
     Cell_handle start = ref->cell();
-    // Start in the frame where the reference copy is, shifted to this copy.
-    Offset k = get_offset(start, start->index(ref)) - covering_.copy_shift_of(ref->copy_index()) +
-               covering_.copy_shift_of(copy);
+    // Start next to the reference copy, in its lattice cell shifted to this copy.
+    Offset k = lift_near(q, copy, start, start->index(ref));
     Locate_type lt;
     int li, lj;
     const Cell_handle cc = walk(q, k, start, lt, li, lj);
@@ -434,6 +433,26 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::wrapped_frame_shift(Cell_handle c
   const int iu = (i + 1) & 3;
   const int ju = n->index(c->vertex(iu));
   return internal::scale(n->offset(ju) - c->offset(iu), number_of_sheets());
+}
+
+// Where a walk to q starts: the lift of copy `copy` of q, in the frame of cell c, that lies
+// nearest to c's vertex i (copy class fixed: kq ≡ lift − ζ_vertex + ζ_copy modulo the sheets).
+// Any lift of the class is correct; a far one only lengthens the walk — taking the vertex's own
+// lift made the walk cross the whole domain whenever q and the vertex lay on opposite sides of
+// a face (3% of the walks of a range insertion, half of all the steps).
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Offset
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::lift_near(const Point& q, int copy, Cell_handle c, int i) const {
+  const internal::Sheets h = number_of_sheets();
+  const Vertex_handle v = c->vertex(i);
+  const Offset zv = covering_.copy_shift_of(v->copy_index()), zq = covering_.copy_shift_of(copy);
+  Offset k = get_offset(c, i) - zv + zq;
+  const auto& edge = gt_.lifted_predicates().edge_lengths();
+  for (int a = 0; a < 3; ++a) {
+    const double periods = CGAL::to_double((v->point()[a] - q[a]) / edge[std::size_t(a)]) + double(zv[a] - zq[a]);
+    k[a] += h[std::size_t(a)] * int(std::lround(periods / double(h[std::size_t(a)])));
+  }
+  return k;
 }
 
 // Visibility walk (remembering, stochastic), in the universal cover: kq is the query's lift in
@@ -801,7 +820,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::locate(const Point& p, Offset& lo
     const Vertex_handle near = grid_.near(q);
     start = near != Vertex_handle() ? near->cell() : tds_.cells_begin();
   }
-  lo = get_offset(start, 0) - covering_.copy_shift_of(start->vertex(0)->copy_index());
+  lo = lift_near(q, 0, start, 0);
   return walk(q, lo, start, lt, li, lj);
 }
 

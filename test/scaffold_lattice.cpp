@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -48,16 +49,24 @@ void expect_oracle(const std::vector<Point_3>& pts, const Domain& d) {
 }
 
 TEST(Scaffold, UsedOnlyWhereTheLatticeIsExact) {
-  std::array<std::array<double, 4>, 3> x;
+  using V = std::vector<double>;
+  std::array<V, 3> x;
   ASSERT_TRUE(p3dt::internal::scaffold_coordinates<double>({0, 0, 0}, {1, 1, 1}, x));
-  EXPECT_EQ(x[0], (std::array<double, 4>{0, 0.25, 0.5, 0.75}));
-  ASSERT_TRUE(p3dt::internal::scaffold_coordinates<double>({-50, 0, 1e9}, {100, 500, 1}, x));
-  EXPECT_EQ(x[0], (std::array<double, 4>{-50, -25, 0, 25}));
-  EXPECT_EQ(x[1], (std::array<double, 4>{0, 125, 250, 375}));
-  EXPECT_EQ(x[2], (std::array<double, 4>{1e9, 1e9 + 0.25, 1e9 + 0.5, 1e9 + 0.75}));
+  EXPECT_EQ(x[0], (V{0, 0.25, 0.5, 0.75}));
+  ASSERT_TRUE(p3dt::internal::scaffold_coordinates<double>({-50, 0, 1e9}, {100, 100, 100}, x));
+  EXPECT_EQ(x[0], (V{-50, -25, 0, 25}));
+  EXPECT_EQ(x[2], (V{1e9, 1e9 + 25, 1e9 + 50, 1e9 + 75}));
+  // A cuboid: 4 points along the shortest axis, proportionally more along the others (boxes of
+  // about equal sides), 4·⌈c_a/c_min⌉.
+  ASSERT_TRUE(p3dt::internal::scaffold_coordinates<double>({0, 0, 0}, {1, 1.5, 4}, x));
+  EXPECT_EQ(x[0].size(), 4u);
+  EXPECT_EQ(x[1].size(), 8u);
+  EXPECT_EQ(x[2], (V{0, 0.25, 0.5, 0.75, 1, 1.25, 1.5, 1.75, 2, 2.25, 2.5, 2.75, 3, 3.25, 3.5, 3.75}));
   // 3·(0.1/4) and 0.1 + 1/4 are rounded in double: no scaffold, the covering as before.
-  EXPECT_FALSE(p3dt::internal::scaffold_coordinates<double>({0, 0, 0}, {1, 1, 0.1}, x));
+  EXPECT_FALSE(p3dt::internal::scaffold_coordinates<double>({0, 0, 0}, {0.1, 0.1, 0.1}, x));
   EXPECT_FALSE(p3dt::internal::scaffold_coordinates<double>({0.1, 0, 0}, {1, 1, 1}, x));
+  // Too elongated: 4 x 4 x 80 dummies is more than scaffold_max_points.
+  EXPECT_FALSE(p3dt::internal::scaffold_coordinates<double>({0, 0, 0}, {1, 1, 20}, x));
 }
 
 // Uniform sets from the smallest size with a scaffold to past the early removal, in both test
@@ -69,6 +78,25 @@ TEST(Scaffold, RandomRangesMatchTheOracle) {
     for (std::size_t n : sizes) {
       SCOPED_TRACE(d.name() + ", n = " + std::to_string(n));
       expect_oracle(random_dyadic_points(n, d, 900u + std::uint32_t(n)), d);
+    }
+}
+
+// Cuboids: the lattice stretched to boxes of about equal sides (1:1:4, 2:1:1); a box too
+// elongated for a scaffold is refused above (its covering is slow to test here).
+TEST(Scaffold, CuboidRangesMatchTheOracle) {
+  struct Box {
+    std::array<double, 3> a, c;
+  };
+  for (const Box& b : {Box{{0, 0, 0}, {1, 1, 4}}, Box{{-1, 0, 0}, {2, 1, 1}}})
+    for (std::size_t n : {std::size_t(300), scaffold_removal_after + 100}) {
+      SCOPED_TRACE("box " + std::to_string(b.c[0]) + "x" + std::to_string(b.c[1]) + "x" + std::to_string(b.c[2]) +
+                   ", n = " + std::to_string(n));
+      const std::vector<Point_3> pts = random_dyadic_box_points(n, b.a, b.c, 700u + std::uint32_t(n));
+      T t(Gt::Iso_cuboid_3(b.a[0], b.a[1], b.a[2], b.a[0] + b.c[0], b.a[1] + b.c[1], b.a[2] + b.c[2]));
+      t.insert(pts.begin(), pts.end());
+      ASSERT_TRUE(valid(t));
+      EXPECT_TRUE(holds_exactly(t, pts));
+      EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_delaunay(pts, b.a, b.c)));
     }
 }
 

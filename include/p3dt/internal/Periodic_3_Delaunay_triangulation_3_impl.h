@@ -278,42 +278,42 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_first_lattice(
 }
 
 // The scaffold of a range insertion into the empty triangulation (internal/Scaffold_lattice.h):
-// the 1-sheet Delaunay triangulation of the m×m×m dummy lattice, every box cut like the first
-// point's lattice cube. Returns false, changing nothing, when the lattice would not be exact.
+// the 1-sheet Delaunay triangulation of the dummy lattice, every box cut like the first point's
+// lattice cube. Returns false, changing nothing, when the lattice would not be exact.
 // If it throws, the caller clears the triangulation.
 template <class Gt, class Tds_>
 bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<Vertex_handle>& dummies) {
-  constexpr int m = internal::scaffold_per_axis;
   std::array<FT, 3> lo, c;
   for (int a = 0; a < 3; ++a) {
     lo[std::size_t(a)] = domain().min_coord(a);
     c[std::size_t(a)] = domain().max_coord(a) - domain().min_coord(a);
   }
-  std::array<std::array<FT, m>, 3> x;
+  std::array<std::vector<FT>, 3> x;
   if (!internal::scaffold_coordinates(lo, c, x)) return false;
+  const std::array<int, 3> m = {int(x[0].size()), int(x[1].size()), int(x[2].size())};
   const std::vector<std::array<int, 4>>& cube = lattice_cube_cut();
-  auto index = [](int i, int j, int k) { return std::size_t(i + m * (j + m * k)); };
-  dummies.assign(std::size_t(m * m * m), Vertex_handle());
-  for (int k = 0; k < m; ++k)
-    for (int j = 0; j < m; ++j)
-      for (int i = 0; i < m; ++i) {
+  auto index = [&m](int i, int j, int k) { return std::size_t(i + m[0] * (j + m[1] * k)); };
+  dummies.assign(std::size_t(m[0] * m[1] * m[2]), Vertex_handle());
+  for (int k = 0; k < m[2]; ++k)
+    for (int j = 0; j < m[1]; ++j)
+      for (int i = 0; i < m[0]; ++i) {
         const Vertex_handle v = tds_.create_vertex();
         v->set_point(Point(x[0][std::size_t(i)], x[1][std::size_t(j)], x[2][std::size_t(k)]));
         dummies[index(i, j, k)] = v;
       }
   tds_.set_dimension(3);
   std::vector<Cell_handle> cells;
-  cells.reserve(std::size_t(m * m * m) * cube.size());
-  for (int k = 0; k < m; ++k)
-    for (int j = 0; j < m; ++j)
-      for (int i = 0; i < m; ++i)
+  cells.reserve(dummies.size() * cube.size());
+  for (int k = 0; k < m[2]; ++k)
+    for (int j = 0; j < m[1]; ++j)
+      for (int i = 0; i < m[0]; ++i)
         for (const auto& tet : cube) {
           std::array<Vertex_handle, 4> v;
           std::array<Offset, 4> o;
           for (int t = 0; t < 4; ++t) {
             const Offset g = Offset(i, j, k) + internal::cube_corner(tet[std::size_t(t)]);
-            v[std::size_t(t)] = dummies[index(g[0] % m, g[1] % m, g[2] % m)];
-            o[std::size_t(t)] = Offset(g[0] / m, g[1] / m, g[2] / m);
+            v[std::size_t(t)] = dummies[index(g[0] % m[0], g[1] % m[1], g[2] % m[2])];
+            o[std::size_t(t)] = Offset(g[0] / m[0], g[1] / m[1], g[2] / m[2]);
           }
           const Cell_handle cell = tds_.create_cell(v[0], v[1], v[2], v[3]);
           cell->set_offsets(o);

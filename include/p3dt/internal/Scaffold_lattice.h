@@ -5,8 +5,9 @@
 // range first goes through the 27-sheeted covering: a uniform set of a few thousand points
 // inserts its first 100–250 points with all their copies before the projection becomes a
 // simplicial complex, most of the time of a set of 10^3 points. Instead, the range starts in
-// 1 sheet on an m×m×m lattice of dummy points lo + (i/m)·c (m = 4, 64 points), whose Delaunay
-// triangulation is known exactly:
+// 1 sheet on a lattice of dummy points lo + (i/m_a)·c_a (m_a = 4 along the shortest axis, and
+// proportionally more along longer ones: 64 points for a cube), whose Delaunay triangulation is
+// known exactly:
 //  * every box of the lattice is cut like the first point's lattice cube (Initial_lattice.h):
 //    the eight corners of a box are cospherical and nothing else is on or inside their sphere,
 //    and the perturbation's decisions depend only on the order of the corners (lexicographic
@@ -14,14 +15,17 @@
 //    corner quadruples (the same for every box of positive edge lengths);
 //  * it projects to a simplicial complex of the torus: an edge or a facet joins lattice points
 //    that differ by at most one step per axis, so two of them with the same vertices would
-//    differ by a lattice vector with a component ±4 steps or more — impossible with m = 4.
+//    differ by a lattice vector with a component of ±m_a ≥ 4 steps — impossible.
+// Boxes of about equal sides matter: boxes elongated like a 1:1:4 domain have empty spheres
+// wider than the short period, so insertions on them kept failing the 1-sheet check.
 // The dummies are removed once the first points of the range are in (all of them for a range
 // below scaffold_removal_after points). The perturbed Delaunay triangulation of a point set is
-// unique, so the result is the one of the range alone, exactly as without the scaffold; a
-// removal that leaves no simplicial complex goes back to the covering as usual. A range point
-// on a dummy's point takes that vertex over (it is not removed).
+// unique, so the result is the one of the range alone, exactly as without the scaffold. When
+// a removal would leave no simplicial complex in 1 sheet, the range starts over the paper's
+// way, in the covering. A range point on a dummy's point takes that vertex over (it is not
+// removed).
 //
-// The lattice must be exact: lo + i·c/m is rounded in floating point, and a rounded lattice is
+// The lattice must be exact: lo + i·c_a/m_a is rounded in floating point, and a rounded lattice is
 // not degenerate in the same way. The scaffold is used only when every coordinate is exact
 // (checked with rationals), as for the usual domains: [0, L)^3 and [−L/2, L/2)^3 with L a
 // power of two times an integer of up to 51 bits, e.g. 1, 500, 100.
@@ -31,35 +35,50 @@
 #include <CGAL/Exact_rational.h>
 #include <CGAL/NT_converter.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <vector>
 
 namespace p3dt {
 namespace internal {
 
-/// Points per axis of the scaffold lattice.
-constexpr int scaffold_per_axis = 4;
+/// Points per axis of the scaffold lattice along the shortest axis; a longer axis gets
+/// proportionally more (4·⌈c_a/c_min⌉), so that the lattice boxes are about cubes.
+constexpr int scaffold_per_short_axis = 4;
+/// At most this many dummies (a very elongated cuboid has no scaffold).
+constexpr std::size_t scaffold_max_points = 1024;
 /// Ranges of fewer points start the paper's way, in the covering (measured: below this the
-/// scaffold's 64 removals cost more than the covering phase they save).
+/// scaffold's removals cost more than the covering phase they save).
 constexpr std::size_t scaffold_min_points = 64;
 /// The dummies are removed after this many points of the range: enough for a simplicial
 /// complex without them in any set spread over the domain, and few enough that the long
 /// edges are recounted (once, by the first removal) over a small triangulation.
 constexpr std::size_t scaffold_removal_after = 4096;
 
-/// The scaffold's coordinates along each axis, x[a][i] = lo[a] + i·c[a]/m; false when one of
-/// them is not exact (then there is no scaffold).
+/// The scaffold's coordinates along each axis, x[a][i] = lo[a] + i·c[a]/m_a for i < m_a; false
+/// when there is none: too many points, or a coordinate that is not exact.
 template <class FT>
 bool scaffold_coordinates(const std::array<FT, 3>& lo, const std::array<FT, 3>& c,
-                          std::array<std::array<FT, scaffold_per_axis>, 3>& x) {
+                          std::array<std::vector<FT>, 3>& x) {
   using Exact = CGAL::Exact_rational;
   const CGAL::NT_converter<FT, Exact> exact;
+  const double c_min = std::min({CGAL::to_double(c[0]), CGAL::to_double(c[1]), CGAL::to_double(c[2])});
+  std::array<int, 3> m;
+  double count = 1;
   for (int a = 0; a < 3; ++a) {
-    const FT step = c[a] / FT(scaffold_per_axis);
-    for (int i = 0; i < scaffold_per_axis; ++i) {
-      x[a][i] = lo[a] + FT(i) * step;
-      if (exact(x[a][i]) != exact(lo[a]) + Exact(i) * exact(c[a]) / Exact(scaffold_per_axis))
-        return false;
+    const double ratio = std::ceil(CGAL::to_double(c[a]) / c_min * (1 - 1e-9)); // 1 for c_min itself
+    m[a] = scaffold_per_short_axis * int(std::min(ratio, 1e6));
+    count *= double(m[a]);
+  }
+  if (count > double(scaffold_max_points)) return false;
+  for (int a = 0; a < 3; ++a) {
+    x[a].assign(std::size_t(m[a]), FT(0));
+    const FT step = c[a] / FT(m[a]);
+    for (int i = 0; i < m[a]; ++i) {
+      x[a][std::size_t(i)] = lo[a] + FT(i) * step;
+      if (exact(x[a][std::size_t(i)]) != exact(lo[a]) + Exact(i) * exact(c[a]) / Exact(m[a])) return false;
     }
   }
   return true;

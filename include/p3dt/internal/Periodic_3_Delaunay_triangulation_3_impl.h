@@ -223,7 +223,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_first(const Point& q) {
   const internal::Sheets h = number_of_sheets();
   const int n = covering_.copies();
   try {
-    return build_first_lattice(q, lattice_cube_cut(), h, n);
+    return build_first_lattice(q, h, n);
   } catch (...) { // back to the empty triangulation (init_tds() resets the covering too)
     tds_.clear();
     init_tds();
@@ -241,29 +241,26 @@ const std::vector<std::array<int, 4>>& Periodic_3_Delaunay_triangulation_3<Gt, T
   return cube;
 }
 
+// The cells of a lattice's triangulation, periodic with h: vertex[copy_index(ζ, h)] stands at
+// lattice point ζ ∈ [0, h), every lattice box is cut like the reference cube, and a box corner g
+// splits into the vertex at ζ = g mod h and the cell offset ⌊g / h⌋. The first point's copies in
+// the covering (h = the sheets) and the scaffold (h = its points per axis) are such lattices.
 template <class Gt, class Tds_>
-typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
-Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_first_lattice(
-    const Point& q, const std::vector<std::array<int, 4>>& cube, const internal::Sheets& h, int n) {
-  std::vector<Vertex_handle> copies_of_q(static_cast<std::size_t>(n));
-  for (int t = 0; t < n; ++t) {
-    copies_of_q[std::size_t(t)] = tds_.create_vertex();
-    copies_of_q[std::size_t(t)]->set_point(q);
-    copies_of_q[std::size_t(t)]->set_copy_index(t);
-    if (t != 0) copies_of_q[std::size_t(t)]->set_original_link(copies_of_q[0]);
-  }
-  // Every lattice cube of the covering is cut like the reference cube.
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_lattice_cells(const std::vector<Vertex_handle>& vertex,
+                                                                         const internal::Sheets& h) {
+  const std::vector<std::array<int, 4>>& cube = lattice_cube_cut();
   tds_.set_dimension(3);
   std::vector<Cell_handle> cells;
-  for (int b = 0; b < n; ++b) {
-    const Offset base = covering_.copy_shift_of(b);
+  cells.reserve(vertex.size() * cube.size());
+  for (int b = 0; b < internal::number_of_copies(h); ++b) {
+    const Offset base = internal::copy_shift(b, h);
     for (const auto& tet : cube) {
       std::array<Vertex_handle, 4> v;
       std::array<Offset, 4> o;
       for (int i = 0; i < 4; ++i) {
         Offset zeta;
         internal::split(base + internal::cube_corner(tet[std::size_t(i)]), h, zeta, o[std::size_t(i)]);
-        v[std::size_t(i)] = copies_of_q[std::size_t(internal::copy_index(zeta, h))];
+        v[std::size_t(i)] = vertex[std::size_t(internal::copy_index(zeta, h))];
       }
       const Cell_handle c = tds_.create_cell(v[0], v[1], v[2], v[3]);
       c->set_offsets(o);
@@ -272,15 +269,27 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_first_lattice(
   }
   internal::glue_cells_along_facets(cells);
   internal::set_vertex_cells(cells);
+}
+
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_first_lattice(const Point& q, const internal::Sheets& h, int n) {
+  std::vector<Vertex_handle> copies_of_q(static_cast<std::size_t>(n));
+  for (int t = 0; t < n; ++t) {
+    copies_of_q[std::size_t(t)] = tds_.create_vertex();
+    copies_of_q[std::size_t(t)]->set_point(q);
+    copies_of_q[std::size_t(t)]->set_copy_index(t);
+    if (t != 0) copies_of_q[std::size_t(t)]->set_original_link(copies_of_q[0]);
+  }
+  build_lattice_cells(copies_of_q, h); // the lattice cubes of the covering
   covering_.recount_long_edges(*this);
   last_copies_ = copies_of_q;
   return copies_of_q[0];
 }
 
 // The scaffold of a range insertion into the empty triangulation (internal/Scaffold_lattice.h):
-// the 1-sheet Delaunay triangulation of the dummy lattice, every box cut like the first point's
-// lattice cube. Returns false, changing nothing, when the lattice would not be exact.
-// If it throws, the caller clears the triangulation.
+// the 1-sheet Delaunay triangulation of the dummy lattice. Returns false, changing nothing, when
+// the lattice would not be exact. If it throws, the caller clears the triangulation.
 template <class Gt, class Tds_>
 bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<Vertex_handle>& dummies) {
   std::array<FT, 3> lo, c;
@@ -290,37 +299,16 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<V
   }
   std::array<std::vector<FT>, 3> x;
   if (!internal::scaffold_coordinates(lo, c, x)) return false;
-  const std::array<int, 3> m = {int(x[0].size()), int(x[1].size()), int(x[2].size())};
-  const std::vector<std::array<int, 4>>& cube = lattice_cube_cut();
-  auto index = [&m](int i, int j, int k) { return std::size_t(i + m[0] * (j + m[1] * k)); };
-  dummies.assign(std::size_t(m[0] * m[1] * m[2]), Vertex_handle());
+  const internal::Sheets m = {int(x[0].size()), int(x[1].size()), int(x[2].size())};
+  dummies.assign(std::size_t(internal::number_of_copies(m)), Vertex_handle());
   for (int k = 0; k < m[2]; ++k)
     for (int j = 0; j < m[1]; ++j)
       for (int i = 0; i < m[0]; ++i) {
         const Vertex_handle v = tds_.create_vertex();
         v->set_point(Point(x[0][std::size_t(i)], x[1][std::size_t(j)], x[2][std::size_t(k)]));
-        dummies[index(i, j, k)] = v;
+        dummies[std::size_t(internal::copy_index(Offset(i, j, k), m))] = v;
       }
-  tds_.set_dimension(3);
-  std::vector<Cell_handle> cells;
-  cells.reserve(dummies.size() * cube.size());
-  for (int k = 0; k < m[2]; ++k)
-    for (int j = 0; j < m[1]; ++j)
-      for (int i = 0; i < m[0]; ++i)
-        for (const auto& tet : cube) {
-          std::array<Vertex_handle, 4> v;
-          std::array<Offset, 4> o;
-          for (int t = 0; t < 4; ++t) {
-            const Offset g = Offset(i, j, k) + internal::cube_corner(tet[std::size_t(t)]);
-            v[std::size_t(t)] = dummies[index(g[0] % m[0], g[1] % m[1], g[2] % m[2])];
-            o[std::size_t(t)] = Offset(g[0] / m[0], g[1] / m[1], g[2] / m[2]);
-          }
-          const Cell_handle cell = tds_.create_cell(v[0], v[1], v[2], v[3]);
-          cell->set_offsets(o);
-          cells.push_back(cell);
-        }
-  internal::glue_cells_along_facets(cells);
-  internal::set_vertex_cells(cells);
+  build_lattice_cells(dummies, m);
   covering_.adopt_1_sheet(*this);
   grid_.reserve_for(dummies.size(), tds_.vertices_begin(), tds_.vertices_end());
   forget_hints();

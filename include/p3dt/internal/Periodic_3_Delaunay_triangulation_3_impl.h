@@ -85,6 +85,12 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
   std::vector<std::size_t> order;
   using Infos = std::vector<typename std::conditional_t<with_info, Value, std::pair<Point, int>>::second_type>;
   Infos infos;
+  if constexpr (std::is_base_of<std::forward_iterator_tag,
+                                typename std::iterator_traits<InputIterator>::iterator_category>::value) {
+    const std::size_t count = std::size_t(std::distance(first, last));
+    points.reserve(count);
+    if constexpr (with_info) infos.reserve(count);
+  }
   for (std::size_t i = 0; first != last; ++first, ++i) {
     if constexpr (with_info) {
       points.push_back(checked_point(first->first, i));
@@ -103,37 +109,49 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
   } else {
     CGAL::spatial_sort(points.begin(), points.end(), static_cast<const K&>(gt_));
   }
+  // In insertion order, freed block by block once in (internal/Draining_sequence.h).
+  internal::Draining_sequence<Point> sorted;
+  internal::Draining_sequence<typename Infos::value_type> sorted_infos;
+  const std::size_t count = points.size();
+  if constexpr (with_info) {
+    sorted.assign(points, count, [&order](std::size_t i) { return order[i]; });
+    sorted_infos.assign(infos, count, [&order](std::size_t i) { return order[i]; });
+    std::vector<std::size_t>().swap(order);
+  } else {
+    sorted.assign(points, count, [](std::size_t i) { return i; });
+  }
   // Into the empty triangulation, a large range starts on the scaffold, in 1 sheet, instead of
   // in the covering (internal/Scaffold_lattice.h). Until the dummies are out, a failure clears
   // the triangulation: it is then as it was, empty. When the points in by then do not make a
   // simplicial complex without the dummies, it starts over the paper's way, in the covering.
   std::vector<Vertex_handle> dummies;
   bool on_scaffold = false;
-  const std::size_t scaffold_until = std::min(points.size(), internal::scaffold_removal_after);
+  const std::size_t scaffold_until = std::min(count, internal::scaffold_removal_after);
   // Report about a thousand times, and at the end (not again while starting over).
-  const std::size_t every = std::max<std::size_t>(1, (points.size() + 1023) / 1024);
+  const std::size_t every = std::max<std::size_t>(1, (count + 1023) / 1024);
   std::size_t reported = 0;
   bool cancelled = false;
   Cell_handle hint;
   try {
-    on_scaffold = n0 == 0 && points.size() >= internal::scaffold_min_points; // also while it is built
+    on_scaffold = n0 == 0 && count >= internal::scaffold_min_points; // also while it is built
     if (on_scaffold) on_scaffold = build_scaffold(dummies);
-    for (std::size_t n = 0; n < points.size(); ++n) {
+    for (std::size_t n = 0; n < count; ++n) {
       if (n % every == 0 && n >= reported) {
         reported = n + 1;
-        if (!progress(double(n) / double(points.size()))) {
+        if (!progress(double(n) / double(count))) {
           cancelled = true;
           break;
         }
       }
-      const Point& p = points[with_info ? order[n] : n];
+      if (!on_scaffold) sorted.release_before(n); // no start over from here on
+      const Point& p = sorted[n];
       const size_type before = number_of_vertices();
       const Vertex_handle v = insert_checked(p, hint);
       if (on_scaffold && number_of_vertices() == before) { // p is a dummy's point: keep it
         const auto d = std::find(dummies.begin(), dummies.end(), v);
         if (d != dummies.end()) dummies.erase(d);
       }
-      if constexpr (with_info) v->info() = infos[order[n]];
+      if constexpr (with_info) v->info() = sorted_infos[n];
       hint = v->cell();
       if (on_scaffold && n + 1 == scaffold_until) {
         hint = Cell_handle();

@@ -225,6 +225,34 @@ TEST(Move, BulkMediumDisplacements) { bulk_step(big_cube, 400, 100.0 / 64, 72); 
 TEST(Move, BulkLargeDisplacements) { bulk_step(unit_cube, 300, 1.0 / 4, 73, Path::rebuild); }
 TEST(Move, BulkInTheCovering) { bulk_step(big_cube, 8, 100.0 / 8, 74); }
 
+// A bulk update by flips that gives a triangulation without long edges some (a sparse set,
+// about 0.4 of the period c/√6 between neighbours): the update then counts them instead of
+// taking the shortcut of an update that leaves none (is_valid() recounts every cell's mask).
+// Among the seeds tried, some must go that way, or the test says so.
+TEST(Move, BulkUpdateThatCreatesLongEdgesCountsThem) {
+  int created = 0;
+  for (std::uint32_t seed = 1; seed <= 40; ++seed)
+    for (double displacement : {1.0 / 256, 1.0 / 128}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", displacement " + std::to_string(displacement));
+      const std::vector<Point_3> pts = random_dyadic_points(200, unit_cube, seed);
+      T t(pts.begin(), pts.end());
+      if (!t.is_1_cover() || t.number_of_too_long_edge_incidences() != 0) continue;
+      std::mt19937 rng(seed);
+      std::vector<std::pair<T::Vertex_handle, Point_3>> moves;
+      std::vector<Point_3> now;
+      for (T::Vertex_handle v : t.unique_vertex_handles()) {
+        moves.emplace_back(v, jitter(v->point(), displacement, rng));
+        now.push_back(wrapped(moves.back().second, unit_cube));
+      }
+      t.move_points(moves.begin(), moves.end());
+      ASSERT_TRUE(valid(t));
+      ASSERT_TRUE(same_as_oracle(canonical_form(t, now), oracle_of(now, unit_cube)));
+      const T::Motion_statistics& ms = t.motion_statistics();
+      if (t.is_1_cover() && !ms.rebuilt && !ms.undone && t.number_of_too_long_edge_incidences() != 0) ++created;
+    }
+  EXPECT_GT(created, 0) << "no update by flips created a long edge: the test does not test it";
+}
+
 // A cubic lattice moved by tiny dyadic steps: every facet starts cospherical and many
 // flips meet coplanar configurations (4-4 flips, which are not done): the perturbation
 // decides, stuck flips fall back, and the result is still the oracle's.

@@ -351,6 +351,14 @@ public:
     }
   }
 
+  /// After a motion in 1 sheet that left no long edge (every cell's mask is zero, as before the
+  /// motion): the triangulation becomes checked, as in leave_guarantee(), with no recount.
+  void adopt_no_long_edges() noexcept {
+    stay_checked_ = true;
+    mode_ = Covering_mode::one_sheet_checked;
+    long_edges_ = 0;
+  }
+
   /// A 1-sheet triangulation built wholesale (the scaffold of a range insertion,
   /// Scaffold_lattice.h): one sheet, its long edges counted, and the mode they give. May
   /// evaluate exact predicates; the caller clears the triangulation if it throws.

@@ -150,6 +150,16 @@ public:
     return false;
   }
 
+  /// Whether f holds for a cell changed or created since start() and not dropped.
+  template <class F>
+  bool any_changed_cell(F f) const {
+    for (const Record& r : journal_)
+      if (!is_dead(r.cell) && f(r.cell)) return true;
+    for (const Cell_handle& c : created_)
+      if (!is_dead(c) && f(c)) return true;
+    return false;
+  }
+
   /// Puts every recorded cell back and deletes the cells the flips created. No allocation.
   void undo(Tr& tr) noexcept {
     for (auto r = journal_.rbegin(); r != journal_.rend(); ++r) {

@@ -513,6 +513,10 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // per vertex or more than one turned cell per 32 vertices, the pass stops: the rebuild is
       // cheaper (doc/dynamic.md has the measurements behind these thresholds; the cascade of
       // held-back vertices roughly doubles the turned cells, and settle() stops at 1/16).
+      // The pass also looks for long edges: with none before the motion (every cell's mask
+      // zero) and none in the cells it sees, only the cells changed after it can have one, and
+      // the recount of all cells at the end is not needed.
+      bool maybe_long = covering_.long_edge_incidences() != 0;
       std::size_t bad = 0, seen = 0;
       const std::size_t n_cells = tds_.number_of_cells();
       const auto end = tds_.cells_end();
@@ -526,6 +530,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         }
         if (ahead != end) internal::prefetch_neighbours(ahead++);
         if (!is_positively_oriented(c)) blame(c);
+        if (!maybe_long) maybe_long = covering_.long_edge_mask(*this, c) != 0;
         for (int i = 0; i < 4; ++i)
           if (std::less<const Cell*>()(&*c, &*c->neighbor(i)) &&
               !internal::Flip_repair<Self>::is_locally_delaunay(*this, c, i)) {
@@ -606,6 +611,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         }
         restore();
         undone = motion_statistics_.undone = true;
+      } else if (!maybe_long && !flips_.any_changed_cell([this](Cell_handle c) {
+                   return covering_.long_edge_mask(*this, c) != 0;
+                 })) {
+        // No long edge anywhere, so no 2-cycle (below); every mask stays zero.
+        flips_.commit(*this);
+        covering_.adopt_no_long_edges();
       } else {
         // The geometry changed: long edges counted again (checked mode from now on), computed
         // before the flips are committed so that a failure can still undo them. Without a long

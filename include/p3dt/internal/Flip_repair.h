@@ -150,6 +150,9 @@ public:
     return false;
   }
 
+  /// How many cells were changed or created since start() (dropped ones included).
+  std::size_t changed_cells() const { return journal_.size() + created_.size(); }
+
   /// Whether f holds for a cell changed or created since start() and not dropped.
   template <class F>
   bool any_changed_cell(F f) const {

@@ -515,7 +515,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // held-back vertices roughly doubles the turned cells, and settle() stops at 1/16).
       // The pass also looks for long edges: with none before the motion (every cell's mask
       // zero) and none in the cells it sees, only the cells changed after it can have one, and
-      // the recount of all cells at the end is not needed.
+      // the recount of all cells at the end is not needed (unless those are a quarter of all:
+      // then the recount, in the cells' order, costs no more than their scattered tests).
       bool maybe_long = covering_.long_edge_incidences() != 0;
       std::size_t bad = 0, seen = 0;
       const std::size_t n_cells = tds_.number_of_cells();
@@ -611,7 +612,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         }
         restore();
         undone = motion_statistics_.undone = true;
-      } else if (!maybe_long && !flips_.any_changed_cell([this](Cell_handle c) {
+      } else if (!maybe_long && flips_.changed_cells() * 4 <= tds_.number_of_cells() &&
+                 !flips_.any_changed_cell([this](Cell_handle c) {
                    return covering_.long_edge_mask(*this, c) != 0;
                  })) {
         // No long edge anywhere, so no 2-cycle (below); every mask stays zero.

@@ -143,7 +143,10 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
           break;
         }
       }
-      if (!on_scaffold) sorted.release_before(n); // no start over from here on
+      if (!on_scaffold) { // no start over from here on
+        sorted.release_before(n);
+        sorted_infos.release_before(n);
+      }
       const Point& p = sorted[n];
       const size_type before = number_of_vertices();
       const Vertex_handle v = insert_checked(p, hint);

@@ -25,13 +25,14 @@ public:
   static constexpr std::size_t block_size = std::size_t(1) << 14;
 
   /// Takes the elements `source[index(0)], source[index(1)], …` for i < n, in that order, and
-  /// frees `source` afterwards. Allocates everything before it frees anything (strong).
+  /// frees `source` afterwards. Every block is allocated before the first element moves; should
+  /// an element's move throw, this sequence is unchanged and `source` keeps its size.
   template <class Index>
   void assign(std::vector<T>& source, std::size_t n, Index index) {
     std::vector<std::vector<T>> blocks((n + block_size - 1) / block_size);
+    for (std::size_t b = 0; b < blocks.size(); ++b) blocks[b].reserve(std::min(n, (b + 1) * block_size) - b * block_size);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const std::size_t end = std::min(n, (b + 1) * block_size);
-      blocks[b].reserve(end - b * block_size);
       for (std::size_t i = b * block_size; i < end; ++i) blocks[b].push_back(std::move(source[index(i)]));
     }
     blocks_.swap(blocks);

@@ -341,9 +341,7 @@ public:
   /// long_edge_mask() in the order of the cells (that part may throw), without allocating. The
   /// triangulation becomes checked, as in leave_guarantee().
   void adopt_long_edges(Tr& tr, const std::vector<unsigned char>& masks) noexcept {
-    stay_checked_ = true;
-    mode_ = Covering_mode::one_sheet_checked;
-    long_edges_ = 0;
+    adopt_no_long_edges();
     std::size_t i = 0;
     for (auto c = tr.tds_.cells_begin(); c != tr.tds_.cells_end(); ++c, ++i) {
       c->set_long_edge_mask(masks[i]);

@@ -70,7 +70,7 @@ double wrap(double x) {
 struct Row {
   std::size_t n;
   double f, bulk, rebuild, cgal;
-  std::size_t one_by_one, bad_facets, held_back, flips;
+  std::size_t one_by_one, bad_facets, held_back, unstuck, flips;
   bool rebuilt;
   std::size_t cells;
 };
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
         const double s = f * d / len;
         new_pts.emplace_back(wrap(p.x() + s * g[0]), wrap(p.y() + s * g[1]), wrap(p.z() + s * g[2]));
       }
-      Row row{n, f, 0, 0, -1, 0, 0, 0, 0, false, 0};
+      Row row{n, f, 0, 0, -1, 0, 0, 0, 0, 0, false, 0};
 
       // p3dt bulk update and rebuild, `repeat` times each (the medians are reported; the old
       // triangulation is built again, untimed, before each update).
@@ -139,6 +139,7 @@ int main(int argc, char** argv) {
         row.one_by_one = ms.one_by_one;
         row.bad_facets = ms.bad_facets;
         row.held_back = ms.held_back;
+        row.unstuck = ms.unstuck;
         row.flips = ms.flips_23 + ms.flips_32;
         row.rebuilt = ms.rebuilt;
 
@@ -177,7 +178,7 @@ int main(int argc, char** argv) {
       }
       rows.push_back(row);
       std::cout << std::setprecision(4) << "n=" << n << " f=" << f << ": bulk " << row.bulk << " s ("
-                << row.bad_facets << " bad facets, " << row.held_back << " held back, " << row.flips << " flips, " << row.one_by_one << " moved one by one"
+                << row.bad_facets << " bad facets, " << row.held_back << " held back (" << row.unstuck << " to unstick flips), " << row.flips << " flips, " << row.one_by_one << " moved one by one"
                 << (row.rebuilt ? ", rebuilt" : "") << "), rebuild " << row.rebuild << " s, CGAL move_point " << row.cgal
                 << " s, rebuild/bulk " << row.rebuild / row.bulk << std::endl;
     }

@@ -269,8 +269,12 @@ TEST(Move, BulkPerturbedLattice) {
 // points are as degenerate as points get (coplanar and cospherical sets everywhere, many flips
 // refused as 4-4, ties decided by the perturbation), over several steps. (When written, the
 // large steps went to the rebuild, some after thousands of flips that got stuck; the small
-// steps on the BCC lattice changed no certificate at all.)
+// steps on the BCC lattice changed no certificate at all.) Some steps get the flips stuck:
+// vertices are then held back to free them (when written, every such update still ended in
+// the rebuild: the stuck facets held back more than one vertex in 16); the test
+// requires that this path is taken at least once, and checks the result as always.
 TEST(Move, BulkMovesOnAFinerLattice) {
+  int tried_to_free = 0;
   for (const double step_size : {1.0 / 32, 1.0 / 1024})
   for (const std::vector<Point_3>& lattice : {cubic_grid(8, unit_cube), bcc_lattice(4, unit_cube)}) {
     const std::size_t n = lattice.size();
@@ -289,6 +293,8 @@ TEST(Move, BulkMovesOnAFinerLattice) {
         now[i] = wrapped(target, unit_cube);
       }
       t.move_points(moves.begin(), moves.end());
+      const Ti::Motion_statistics& ms = t.motion_statistics();
+      if (ms.unstuck > 0) ++tried_to_free;
       ASSERT_TRUE(valid(t)) << "step " << step;
       ASSERT_EQ(t.number_of_vertices(), n);
       for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(h[i]->point(), now[i]);
@@ -296,6 +302,7 @@ TEST(Move, BulkMovesOnAFinerLattice) {
           << "step " << step;
     }
   }
+  EXPECT_GT(tried_to_free, 0) << "no update got its flips stuck: the test does not test their freeing";
 }
 
 // Every vertex moves onto the point another one leaves, all at once: a lattice shifted by one

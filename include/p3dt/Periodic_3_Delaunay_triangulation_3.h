@@ -427,7 +427,8 @@ public:
     size_type moved = 0;       ///< vertices whose point changed
     size_type one_by_one = 0;  ///< of those, moved by move_point() (all of them in the covering)
     size_type bad_facets = 0;  ///< facets not locally Delaunay once the points were moved
-    size_type held_back = 0;   ///< vertices held back because a cell of theirs turned over
+    size_type held_back = 0;   ///< vertices held back (a cell of theirs turned over, or the flips got stuck)
+    size_type unstuck = 0;     ///< of those, held back to free the flips where they got stuck
     size_type flips_23 = 0, flips_32 = 0;
     bool rebuilt = false;      ///< the triangulation of the new points was built from scratch
     bool undone = false;       ///< the flips were undone, every vertex moved by move_point()

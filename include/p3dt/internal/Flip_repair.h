@@ -129,6 +129,12 @@ public:
     }
   }
 
+  /// Whether the last run() ended with facets that are not locally Delaunay and could not be
+  /// flipped (rather than on its flip budget); stuck_facets() lists them (some may have died
+  /// or become locally Delaunay since). The next run() tries them again after its queue.
+  bool is_stuck() const { return queue_.empty() && !stuck_.empty(); }
+  const std::vector<std::pair<Cell_handle, int>>& stuck_facets() const { return stuck_; }
+
   /// Whether an edge created by a flip joins two vertices that another edge joins with a
   /// different relative lift (a 2-cycle: the projection is no longer a simplicial complex).
   /// The moved points' old edges formed a simplicial complex, so only the new edges can.

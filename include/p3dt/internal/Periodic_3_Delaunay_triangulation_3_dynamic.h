@@ -460,16 +460,26 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
                              double(target_shift[i][a]) * CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
             travel[i] += d * d;
           }
+      // The cells that blamed no vertex because all their movers were back or queued: after
+      // the flips they may stay turned with every vertex back (checked after settle()).
+      std::vector<Cell_handle> unblamed;
+      auto farthest = [&](std::size_t worst, Vertex_handle v) {
+        const std::size_t i = std::size_t(v->scratch());
+        return mobile[i] && !at_old[i] && (worst == nv || travel[i] > travel[worst]) ? i : worst;
+      };
+      auto hold = [&](std::size_t i) {
+        at_old[i] = 1;
+        back.push_back(i);
+        ++n_held;
+      };
       auto blame = [&](Cell_handle c) {
         std::size_t worst = nv;
-        for (int j = 0; j < 4; ++j) {
-          const std::size_t i = std::size_t(c->vertex(j)->scratch());
-          if (mobile[i] && !at_old[i] && (worst == nv || travel[i] > travel[worst])) worst = i;
+        for (int j = 0; j < 4; ++j) worst = farthest(worst, c->vertex(j));
+        if (worst == nv) {
+          unblamed.push_back(c);
+          return;
         }
-        if (worst == nv) return; // all its movers are back already (queued in `back`)
-        at_old[worst] = 1;
-        back.push_back(worst);
-        ++n_held;
+        hold(worst);
       };
       // The facets whose test involves v: those of its star, each once.
       auto push_star_facets = [&](Vertex_handle v, const std::vector<Cell_handle>& cells, std::size_t from) {
@@ -504,6 +514,34 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           for (const Cell_handle& c : around)
             if (!is_positively_oriented(c)) blame(c);
         }
+        // Before any flip, a cell with every vertex back is an old cell, positively oriented;
+        // after flips it may not be, and then the update cannot go on in place.
+        for (const Cell_handle& c : unblamed)
+          if (!hopeless && !is_positively_oriented(c)) hopeless = true;
+        unblamed.clear();
+      };
+      // The flips, and when they get stuck (3D Lawson flips can), the farthest mover among the
+      // five vertices of each stuck facet is held back (with its cascade, as above): that
+      // changes the stuck configurations, and the flips go on. A few tries, then the caller
+      // falls back. The vertices held back here advance in the rounds below like the others.
+      const std::size_t flip_budget = 8 * nv + 64;
+      auto repair = [&]() {
+        bool done = flips_.run(*this, flip_budget);
+        for (int attempt = 0; !done && !hopeless && flips_.is_stuck() && attempt < 8; ++attempt) {
+          for (const auto& f : flips_.stuck_facets()) {
+            const Cell_handle c = f.first;
+            if (flips_.is_dead(c)) continue;
+            std::size_t worst = farthest(nv, c->neighbor(f.second)->vertex(c->neighbor(f.second)->index(c)));
+            for (int j = 0; j < 4; ++j) worst = farthest(worst, c->vertex(j));
+            if (worst != nv) hold(worst);
+          }
+          if (back.empty()) break; // every vertex of the stuck facets stays where it is
+          motion_statistics_.unstuck += size_type(back.size());
+          settle();
+          if (hopeless) break;
+          done = flips_.run(*this, flip_budget);
+        }
+        return done;
       };
 
       // 3-4. One pass over the cells: the orientation of each, and each facet once (towards the
@@ -541,9 +579,9 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       }
       settle();
       motion_statistics_.bad_facets = size_type(bad);
+      bool flipped = !hopeless && bad <= 4 * nv && n_held * 16 <= nv && repair();
       std::size_t held = std::size_t(std::count(at_old.begin(), at_old.end(), char(1)));
       motion_statistics_.held_back = size_type(held);
-      bool flipped = !hopeless && bad <= 4 * nv && held * 16 <= nv && flips_.run(*this, 8 * nv + 64);
       // The vertices held back then advance one at a time, in rounds: each moves as far
       // towards its new point as its star allows (the whole way, or 1/2, 1/4, ... of what is
       // left while it does not cross a face), then the flips make the triangulation Delaunay
@@ -600,7 +638,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           push_star_facets(verts[i], star, 0);
         }
         if (!progress) break;
-        flipped = flips_.run(*this, 8 * nv + 64);
+        flipped = repair();
+        held = std::size_t(std::count(at_old.begin(), at_old.end(), char(1)));
       }
       motion_statistics_.flips_23 = size_type(flips_.statistics().flips_23);
       motion_statistics_.flips_32 = size_type(flips_.statistics().flips_32);

@@ -10,6 +10,7 @@
 #include <p3dt/internal/Cache_hints.h>
 #include <p3dt/internal/Covering_space.h>
 #include <p3dt/internal/Draining_sequence.h>
+#include <p3dt/internal/Flat_cell_filter.h>
 #include <p3dt/internal/Flip_repair.h>
 #include <p3dt/internal/Initial_lattice.h>
 #include <p3dt/internal/Offset_arithmetic.h>

@@ -520,74 +520,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           if (!hopeless && !is_positively_oriented(c)) hopeless = true;
         unblamed.clear();
       };
-      // The flips, and when they get stuck (3D Lawson flips can), the farthest mover among the
-      // five vertices of each stuck facet is held back (with its cascade, as above): that
-      // changes the stuck configurations, and the flips go on. A few tries, then the caller
-      // falls back. The vertices held back here advance in the rounds below like the others.
-      const std::size_t flip_budget = 8 * nv + 64;
-      auto repair = [&]() {
-        bool done = flips_.run(*this, flip_budget);
-        for (int attempt = 0; !done && !hopeless && flips_.is_stuck() && attempt < 8; ++attempt) {
-          for (const auto& f : flips_.stuck_facets()) {
-            const Cell_handle c = f.first;
-            if (flips_.is_dead(c)) continue;
-            std::size_t worst = farthest(nv, c->neighbor(f.second)->vertex(c->neighbor(f.second)->index(c)));
-            for (int j = 0; j < 4; ++j) worst = farthest(worst, c->vertex(j));
-            if (worst != nv) hold(worst);
-          }
-          if (back.empty()) break; // every vertex of the stuck facets stays where it is
-          motion_statistics_.unstuck += size_type(back.size());
-          settle();
-          if (hopeless) break;
-          done = flips_.run(*this, flip_budget);
-        }
-        return done;
-      };
-
-      // 3-4. One pass over the cells: the orientation of each, and each facet once (towards the
-      // neighbour of higher address). The neighbours of a cell a few steps ahead are fetched
-      // into the cache meanwhile: this pass is bound by memory latency otherwise.
-      // When the cells seen so far (at least 1/32 of them) promise more than four bad facets
-      // per vertex or more than one turned cell per 32 vertices, the pass stops: the rebuild is
-      // cheaper (doc/dynamic.md has the measurements behind these thresholds; the cascade of
-      // held-back vertices roughly doubles the turned cells, and settle() stops at 1/16).
-      // The pass also looks for long edges: with none before the motion (every cell's mask
-      // zero) and none in the cells it sees, only the cells changed after it can have one, and
-      // the recount of all cells at the end is not needed (unless those are a quarter of all:
-      // then the recount, in the cells' order, costs no more than their scattered tests).
-      bool maybe_long = covering_.long_edge_incidences() != 0;
-      std::size_t bad = 0, seen = 0;
-      const std::size_t n_cells = tds_.number_of_cells();
-      const auto end = tds_.cells_end();
-      auto ahead = tds_.cells_begin();
-      for (int k = 0; k < 8 && ahead != end; ++k, ++ahead) internal::prefetch_neighbours(ahead);
-      for (auto c = tds_.cells_begin(); c != end; ++c, ++seen) {
-        if ((seen & 1023u) == 1023u && seen * 32 >= n_cells &&
-            (bad * n_cells > 4 * nv * seen || back.size() * 32 * n_cells > nv * seen)) {
-          hopeless = true;
-          break;
-        }
-        if (ahead != end) internal::prefetch_neighbours(ahead++);
-        if (!is_positively_oriented(c)) blame(c);
-        if (!maybe_long) maybe_long = covering_.long_edge_mask(*this, c) != 0;
-        for (int i = 0; i < 4; ++i)
-          if (std::less<const Cell*>()(&*c, &*c->neighbor(i)) &&
-              !internal::Flip_repair<Self>::is_locally_delaunay(*this, c, i)) {
-            flips_.push(c, i);
-            ++bad;
-          }
-      }
-      settle();
-      motion_statistics_.bad_facets = size_type(bad);
-      bool flipped = !hopeless && bad <= 4 * nv && n_held * 16 <= nv && repair();
-      std::size_t held = std::size_t(std::count(at_old.begin(), at_old.end(), char(1)));
-      motion_statistics_.held_back = size_type(held);
-      // The vertices held back then advance one at a time, in rounds: each moves as far
-      // towards its new point as its star allows (the whole way, or 1/2, 1/4, ... of what is
-      // left while it does not cross a face), then the flips make the triangulation Delaunay
-      // again and the next round starts from there. A vertex whose star stays positively
-      // oriented cannot land on another vertex (the cells would overlap). Those not arrived
-      // after the rounds are moved one by one.
+      // Moves vertex i to p with its lift changed by ds if its star (the cells in `star`) stays
+      // positively oriented; else nothing changes.
       std::vector<Cell_handle> star;
       auto try_position = [&](std::size_t i, const Point& p, const Offset& ds) {
         const Vertex_handle v = verts[i];
@@ -613,6 +547,128 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         v->set_point(before);
         return false;
       };
+      // The flips, and when they get stuck (3D Lawson flips can), one vertex of each stuck
+      // facet is held back: that changes the stuck configuration, and the flips go on. The
+      // farthest mover among its five vertices whose star stays positively oriented at its old
+      // point goes back alone; only when no stuck facet has one does a single farthest mover go
+      // back with its cascade (as above), which may turn a cell that no vertex can set right
+      // after the flips. A few tries, then the caller falls back. The vertices held back here advance in
+      // the rounds below like the others.
+      const std::size_t flip_budget = 8 * nv + 64;
+      // Holds back a vertex of the stuck facet f of c alone if one can be; else returns the
+      // farthest mover to hold back with a cascade (nv: one was held; nv + 1: no mover).
+      auto unstick = [&](Cell_handle c, int f) -> std::size_t {
+        std::array<std::size_t, 5> cand{};
+        std::size_t k = 0;
+        auto consider = [&](Vertex_handle v) {
+          const std::size_t i = std::size_t(v->scratch());
+          if (mobile[i] && !at_old[i] && std::find(cand.begin(), cand.begin() + k, i) == cand.begin() + k) cand[k++] = i;
+        };
+        const Cell_handle n = c->neighbor(f);
+        consider(n->vertex(n->index(c)));
+        for (int j = 0; j < 4; ++j) consider(c->vertex(j));
+        for (std::size_t a = 1; a < k; ++a) // farthest first (insertion sort of at most five)
+          for (std::size_t b = a; b > 0 && travel[cand[b]] > travel[cand[b - 1]]; --b) std::swap(cand[b], cand[b - 1]);
+        for (std::size_t a = 0; a < k; ++a) {
+          const std::size_t i = cand[a];
+          star.clear();
+          tds_.incident_cells(verts[i], std::back_inserter(star));
+          if (!try_position(i, old_point[i], -shift[i])) continue;
+          at_old[i] = 1;
+          shift[i] = Offset();
+          ++n_held;
+          push_star_facets(verts[i], star, 0);
+          return nv;
+        }
+        return k == 0 ? nv + 1 : cand[0];
+      };
+      auto repair = [&]() {
+        bool done = flips_.run(*this, flip_budget);
+        for (int attempt = 0; !done && !hopeless && flips_.is_stuck() && attempt < 8; ++attempt) {
+          const std::size_t held_before = n_held;
+          std::size_t cascade = nv;
+          for (const auto& f : flips_.stuck_facets())
+            if (!flips_.is_dead(f.first)) {
+              const std::size_t i = unstick(f.first, f.second);
+              if (i < nv && cascade == nv) cascade = i;
+            }
+          if (n_held == held_before && cascade < nv) hold(cascade); // the last resort
+          if (n_held == held_before) break; // every vertex of the stuck facets stays where it is
+          motion_statistics_.unstuck += size_type(n_held - held_before);
+          settle();
+          if (hopeless) break;
+          done = flips_.run(*this, flip_budget);
+        }
+        return done;
+      };
+
+      // 3-4. One pass over the cells: the orientation of each, and each facet once (towards the
+      // neighbour of higher address). The neighbours of a cell a few steps ahead are fetched
+      // into the cache meanwhile: this pass is bound by memory latency otherwise.
+      // When the cells seen so far (at least 1/32 of them) promise more than four bad facets
+      // per vertex or more than one turned cell per 32 vertices, the pass stops: the rebuild is
+      // cheaper (doc/dynamic.md has the measurements behind these thresholds; the cascade of
+      // held-back vertices roughly doubles the turned cells, and settle() stops at 1/16).
+      // The pass also looks for long edges: with none before the motion (every cell's mask
+      // zero) and none in the cells it sees, only the cells changed after it can have one, and
+      // the recount of all cells at the end is not needed (unless those are a quarter of all:
+      // then the recount, in the cells' order, costs no more than their scattered tests).
+      bool maybe_long = covering_.long_edge_incidences() != 0;
+      constexpr bool use_flat_filter = std::is_same<FT, double>::value;
+      internal::Flat_cell_filter filter;
+      std::size_t bad = 0, seen = 0;
+      const std::size_t n_cells = tds_.number_of_cells();
+      const auto end = tds_.cells_end();
+      auto ahead = tds_.cells_begin();
+      for (int k = 0; k < 8 && ahead != end; ++k, ++ahead) internal::prefetch_neighbours(ahead);
+      for (auto c = tds_.cells_begin(); c != end; ++c, ++seen) {
+        if ((seen & 1023u) == 1023u && seen * 32 >= n_cells &&
+            (bad * n_cells > 4 * nv * seen || back.size() * 32 * n_cells > nv * seen)) {
+          hopeless = true;
+          break;
+        }
+        if (ahead != end) internal::prefetch_neighbours(ahead++);
+        // A cell inside the domain (all offsets zero; most cells) goes through the filter,
+        // which shares its work between the orientation and the facet tests; the exact
+        // predicates decide what it cannot.
+        const bool flat = use_flat_filter && (c->offset_word() & internal::cell_offsets_field()) == 0;
+        if (flat) {
+          const Point& p0 = c->vertex(0)->point();
+          const Point& p1 = c->vertex(1)->point();
+          const Point& p2 = c->vertex(2)->point();
+          const Point& p3 = c->vertex(3)->point();
+          filter.set(p0, p1, p2, p3);
+          const int s = filter.orientation();
+          if (s < 0 || (s == 0 && !is_positively_oriented(c))) blame(c);
+          if (!maybe_long && !gt_.lifted_predicates().surely_no_long_edge(p0, p1, p2, p3))
+            maybe_long = covering_.long_edge_mask(*this, c) != 0;
+        } else {
+          if (!is_positively_oriented(c)) blame(c);
+          if (!maybe_long) maybe_long = covering_.long_edge_mask(*this, c) != 0;
+        }
+        for (int i = 0; i < 4; ++i) {
+          const Cell_handle n = c->neighbor(i);
+          if (!std::less<const Cell*>()(&*c, &*n)) continue;
+          int side = 0; // of the sphere of c, where n's opposite vertex lies (0: ask the predicate)
+          if (flat && (n->offset_word() & internal::cell_offsets_field()) == 0)
+            side = filter.side_of_oriented_sphere(n->vertex(n->index(c))->point());
+          if (side > 0 || (side == 0 && !internal::Flip_repair<Self>::is_locally_delaunay(*this, c, i))) {
+            flips_.push(c, i);
+            ++bad;
+          }
+        }
+      }
+      settle();
+      motion_statistics_.bad_facets = size_type(bad);
+      bool flipped = !hopeless && bad <= 4 * nv && n_held * 16 <= nv && repair();
+      std::size_t held = std::size_t(std::count(at_old.begin(), at_old.end(), char(1)));
+      motion_statistics_.held_back = size_type(held);
+      // The vertices held back then advance one at a time, in rounds: each moves as far
+      // towards its new point as its star allows (the whole way, or 1/2, 1/4, ... of what is
+      // left while it does not cross a face), then the flips make the triangulation Delaunay
+      // again and the next round starts from there. A vertex whose star stays positively
+      // oriented cannot land on another vertex (the cells would overlap). Those not arrived
+      // after the rounds are moved one by one.
       for (int round = 0; flipped && held != 0 && round < 16; ++round) {
         bool progress = false;
         for (std::size_t i = 0; i < nv; ++i) {

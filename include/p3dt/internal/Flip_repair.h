@@ -68,6 +68,7 @@ public:
     created_.clear();
     dead_.clear();
     new_edges_.clear();
+    moved_.clear();
     stats_ = Statistics();
   }
   const Statistics& statistics() const { return stats_; }
@@ -96,7 +97,9 @@ public:
   /// Records c before its caller changes it (its offsets), so that undo() restores it too.
   void will_change(Cell_handle c) {
     reserve_room(journal_, 1);
+    reserve_room(moved_, 1);
     record(c);
+    moved_.push_back(c);
   }
 
   void push(Cell_handle c, int i) {
@@ -159,14 +162,25 @@ public:
   /// How many cells were changed or created since start() (dropped ones included).
   std::size_t changed_cells() const { return journal_.size() + created_.size(); }
 
-  /// Whether f holds for a cell changed or created since start() and not dropped.
+  /// Commits (as commit()) unless f holds for a live cell whose geometry may differ from what
+  /// it was at start(): a created cell, a cell given to will_change() (its points or offsets
+  /// changed), or a recorded cell whose vertices or offsets are no longer those of its record.
+  /// A cell recorded only because a flip relinked one of its neighbours (most of the journal)
+  /// is not asked. Returns whether it committed; if not, the flips stand uncommitted (some
+  /// cells unmarked already, which commit() and undo() allow).
   template <class F>
-  bool any_changed_cell(F f) const {
+  bool commit_unless_any_changed(Tr& tr, F f) {
     for (const Record& r : journal_)
-      if (!is_dead(r.cell) && f(r.cell)) return true;
+      if (!is_dead(r.cell)) {
+        unmark(r.cell); // while the cell is in the cache
+        if (!same_simplex(r) && f(r.cell)) return false;
+      }
     for (const Cell_handle& c : created_)
-      if (!is_dead(c) && f(c)) return true;
-    return false;
+      if (!is_dead(c) && f(c)) return false;
+    for (const Cell_handle& c : moved_)
+      if (!is_dead(c) && f(c)) return false;
+    commit_created_and_dead(tr); // the journal's cells are unmarked already
+    return true;
   }
 
   /// Puts every recorded cell back and deletes the cells the flips created. No allocation.
@@ -189,10 +203,7 @@ public:
   void commit(Tr& tr) noexcept {
     for (const Record& r : journal_)
       if (!is_dead(r.cell)) unmark(r.cell);
-    for (const Cell_handle& c : created_)
-      if (!is_dead(c)) unmark(c);
-    for (const Cell_handle& c : dead_) tr.tds_.delete_cell(c);
-    start();
+    commit_created_and_dead(tr);
   }
 
   /// Forgets everything without touching the cells (they were discarded wholesale).
@@ -215,6 +226,20 @@ private:
   static_assert(long_edge_mask_shift + long_edge_mask_bits <= 31, "the recorded bit is taken");
   static void mark(Cell_handle c) { c->set_offset_word(c->offset_word() | recorded_bit); }
   static void unmark(Cell_handle c) { c->set_offset_word(c->offset_word() & ~recorded_bit); }
+
+  void commit_created_and_dead(Tr& tr) noexcept {
+    for (const Cell_handle& c : created_)
+      if (!is_dead(c)) unmark(c);
+    for (const Cell_handle& c : dead_) tr.tds_.delete_cell(c);
+    start();
+  }
+
+  // Whether r's cell has the vertices and offsets of its record.
+  static bool same_simplex(const Record& r) {
+    for (int j = 0; j < 4; ++j)
+      if (r.cell->vertex(j) != r.vertex[std::size_t(j)]) return false;
+    return ((r.cell->offset_word() ^ r.word) & cell_offsets_field()) == 0;
+  }
 
   void record(Cell_handle c) {
     if (c->offset_word() & recorded_bit) return;
@@ -437,7 +462,7 @@ private:
 
   std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
   std::vector<Record> journal_;
-  std::vector<Cell_handle> created_, dead_;
+  std::vector<Cell_handle> created_, dead_, moved_; // moved_: given to will_change()
   std::vector<New_edge> new_edges_;
   Statistics stats_;
 };

@@ -708,11 +708,10 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         restore();
         undone = motion_statistics_.undone = true;
       } else if (!maybe_long && flips_.changed_cells() * 4 <= tds_.number_of_cells() &&
-                 !flips_.any_changed_cell([this](Cell_handle c) {
+                 flips_.commit_unless_any_changed(*this, [this](Cell_handle c) {
                    return covering_.long_edge_mask(*this, c) != 0;
                  })) {
         // No long edge anywhere, so no 2-cycle (below); every mask stays zero.
-        flips_.commit(*this);
         covering_.adopt_no_long_edges();
       } else {
         // The geometry changed: long edges counted again (checked mode from now on), computed

@@ -52,8 +52,7 @@ public:
     for (int j = 0; j < 3; ++j) n_[j] = la * bc[j] + lb * ca[j] + lc * ab[j];
     vol_ = dot(a_, bc);
     d_ = 0;
-    for (int j = 0; j < 3; ++j)
-      d_ = std::fmax(d_, std::fmax(std::fabs(a_[j]), std::fmax(std::fabs(b_[j]), std::fabs(c_[j]))));
+    for (int j = 0; j < 3; ++j) d_ = max_abs(max_abs(max_abs(d_, a_[j]), b_[j]), c_[j]);
   }
 
   /// The sign of the cell's orientation, or 0 if the filter cannot tell.
@@ -69,7 +68,7 @@ public:
     double d[3], m = d_;
     for (int j = 0; j < 3; ++j) {
       d[j] = CGAL::to_double(q[j]) - o_[j];
-      m = std::fmax(m, std::fabs(d[j]));
+      m = max_abs(m, d[j]);
     }
     if (!(m > 1e-50 && m < 1e50)) return 0;
     const double f = dot(n_, d) - vol_ * dot(d, d);
@@ -83,6 +82,12 @@ private:
     r[0] = x[1] * y[2] - x[2] * y[1];
     r[1] = x[2] * y[0] - x[0] * y[2];
     r[2] = x[0] * y[1] - x[1] * y[0];
+  }
+  // max(m, |x|) without std::fmax, which is a library call (it must handle NaN; there is
+  // none here: with a NaN, every comparison below is false and nothing is decided).
+  static double max_abs(double m, double x) {
+    const double a = std::fabs(x);
+    return a > m ? a : m;
   }
   static double dot(const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
 

@@ -552,8 +552,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // farthest mover among its five vertices whose star stays positively oriented at its old
       // point goes back alone; only when no stuck facet has one does a single farthest mover go
       // back with its cascade (as above), which may turn a cell that no vertex can set right
-      // after the flips. A few tries, then the caller falls back. The vertices held back here advance in
-      // the rounds below like the others.
+      // after the flips. A few tries, then the caller falls back. The vertices held back here
+      // advance in the rounds below like the others.
       const std::size_t flip_budget = 8 * nv + 64;
       // Holds back a vertex of the stuck facet f of c alone if one can be; else returns the
       // farthest mover to hold back with a cascade (nv: one was held; nv + 1: no mover).

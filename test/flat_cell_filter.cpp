@@ -108,9 +108,7 @@ TEST(FlatCellFilter, NearlyDegenerateRandomCases) {
     const double a = u(g), b = u(g);
     for (int j = 0; j < 3; ++j) c[3][j] = c[0][j] + a * (c[1][j] - c[0][j]) + b * (c[2][j] - c[0][j]);
     c[3][t % 3] += (g() & 1 ? eps : -eps);
-    // A query near the sphere: the reflection of a vertex through the circumcentre, rounded.
-    p3dt::internal::Flat_cell_filter f;
-    f.set(c[0], c[1], c[2], c[3]);
+    // A query near the sphere: a vertex of the cell moved by 2^-50 to 1/2 per coordinate.
     P q;
     for (int j = 0; j < 3; ++j) q[j] = c[1][j] + std::ldexp(u(g) - 0.5, -int(g() % 50));
     check(c, q, orient, sphere);

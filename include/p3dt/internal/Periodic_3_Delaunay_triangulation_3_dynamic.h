@@ -463,9 +463,10 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // The cells that blamed no vertex because all their movers were back or queued: after
       // the flips they may stay turned with every vertex back (checked after settle()).
       std::vector<Cell_handle> unblamed;
+      auto can_hold = [&](std::size_t i) { return mobile[i] && !at_old[i]; };
       auto farthest = [&](std::size_t worst, Vertex_handle v) {
         const std::size_t i = std::size_t(v->scratch());
-        return mobile[i] && !at_old[i] && (worst == nv || travel[i] > travel[worst]) ? i : worst;
+        return can_hold(i) && (worst == nv || travel[i] > travel[worst]) ? i : worst;
       };
       auto hold = [&](std::size_t i) {
         at_old[i] = 1;
@@ -562,7 +563,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         std::size_t k = 0;
         auto consider = [&](Vertex_handle v) {
           const std::size_t i = std::size_t(v->scratch());
-          if (mobile[i] && !at_old[i] && std::find(cand.begin(), cand.begin() + k, i) == cand.begin() + k) cand[k++] = i;
+          if (can_hold(i) && std::find(cand.begin(), cand.begin() + k, i) == cand.begin() + k) cand[k++] = i;
         };
         const Cell_handle n = c->neighbor(f);
         consider(n->vertex(n->index(c)));
@@ -604,7 +605,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
 
       // 3-4. One pass over the cells: the orientation of each, and each facet once (towards the
       // neighbour of higher address). The neighbours of a cell a few steps ahead are fetched
-      // into the cache meanwhile: this pass is bound by memory latency otherwise.
+      // into the cache meanwhile.
       // When the cells seen so far (at least 1/32 of them) promise more than four bad facets
       // per vertex or more than one turned cell per 32 vertices, the pass stops: the rebuild is
       // cheaper (doc/dynamic.md has the measurements behind these thresholds; the cascade of

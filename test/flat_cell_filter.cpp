@@ -2,6 +2,7 @@
 // cells, nearly flat cells, points near and exactly on the circumsphere, and at scales from
 // 1e-40 to 1e40, every sign it gives is the exact one, and it gives 0 whenever the exact sign
 // is 0. It must also decide almost every well-conditioned case (else it would save nothing).
+// Its reach() bounds the cell's coordinate differences (the pass's long-edge certificate).
 #include <p3dt/internal/Flat_cell_filter.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -26,6 +27,11 @@ struct Counts {
 void check(const std::array<P, 4>& c, const P& q, Counts& orient, Counts& sphere) {
   p3dt::internal::Flat_cell_filter f;
   f.set(c[0], c[1], c[2], c[3]);
+  // reach() bounds every coordinate difference from c[0] within a factor 1 + 2^-52.
+  const Ek::FT bound = Ek::FT(f.reach()) * (1 + Ek::FT(0x1p-52));
+  for (std::size_t i = 1; i < 4; ++i)
+    for (std::size_t a = 0; a < 3; ++a)
+      ASSERT_LE(CGAL::abs(Ek::FT(c[i][a]) - Ek::FT(c[0][a])), bound);
   const int o = f.orientation();
   const int eo = int(CGAL::orientation(exact(c[0]), exact(c[1]), exact(c[2]), exact(c[3])));
   ++orient.asked;

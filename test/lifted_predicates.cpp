@@ -101,4 +101,66 @@ TEST(LiftedPredicates, LongEdgeThresholdIsExact) {
   EXPECT_TRUE(three.is_long_edge(Ik::Point_3(0, 0, 0), Offset(), Ik::Point_3(2.5, 0.5, 1.0), Offset(-1, 0, 0)));
 }
 
+// The cell certificates of "no long edge" (surely_no_long_edge at one lift, at any lifts, and
+// from a reach bound) must never say so of a cell with a long edge, decided edge by edge in
+// exact arithmetic; and they must certify the short cells. Cells of edge about c/√6 · 0.5..1.5,
+// straddling the threshold, and cells exactly at it (c = 3: the edge (0.5, 0.5, 1) has
+// 6·|e|² = c²), at lifts -2..2 and in boxes of very different sizes.
+TEST(LiftedPredicates, NoLongEdgeCertificatesAreSound) {
+  std::mt19937 g(20261213u);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::uniform_int_distribution<int> lift(-2, 2);
+  long certified = 0, short_cells = 0, short_certified = 0;
+  for (const double c : {1.0, 3.0, 500.0, 0x1p-30, 0x1p40}) {
+    const p3dt::internal::Lifted_predicates<Ik> fast({c, c, c});
+    const p3dt::internal::Lifted_predicates<Ek> exact({Ek::FT(c), Ek::FT(c), Ek::FT(c)});
+    for (int it = 0; it < 20000; ++it) {
+      // Vertex 0 anywhere; the others within `size` of its lift, lifted back into the box.
+      const double size = c / std::sqrt(6.0) * (it % 2 == 0 ? 0.5 + u(g) : 0.01 + 0.3 * u(g));
+      std::array<Ik::Point_3, 4> p;
+      std::array<Offset, 4> k;
+      const bool same_lift = it % 3 == 0;
+      const Offset k0(lift(g), lift(g), lift(g));
+      double x0[3] = {u(g) * c, u(g) * c, u(g) * c};
+      for (std::size_t i = 0; i < 4; ++i) {
+        double x[3];
+        int m[3];
+        for (int a = 0; a < 3; ++a) {
+          x[a] = i == 0 ? x0[a] : x0[a] + (u(g) - 0.5) * size;
+          m[a] = int(std::floor(x[a] / c)); // the lift of the wrapped coordinate
+          if (!same_lift) x[a] -= m[a] * c;
+          if (x[a] >= c || x[a] < 0) x[a] = same_lift ? x[a] : 0.0;
+        }
+        p[i] = Ik::Point_3(x[0], x[1], x[2]);
+        k[i] = same_lift ? k0 : k0 + Offset(m[0], m[1], m[2]);
+      }
+      bool any_long = false;
+      for (std::size_t i = 0; i < 4; ++i)
+        for (std::size_t j = i + 1; j < 4; ++j)
+          any_long = any_long || exact.is_long_edge(Ek::Point_3(p[i].x(), p[i].y(), p[i].z()), k[i],
+                                                    Ek::Point_3(p[j].x(), p[j].y(), p[j].z()), k[j]);
+      const std::array<const Ik::Point_3*, 4> pp = {&p[0], &p[1], &p[2], &p[3]};
+      const bool by_lifts = fast.surely_no_long_edge(pp, k);
+      const bool by_box = same_lift && fast.surely_no_long_edge(p[0], p[1], p[2], p[3]);
+      ASSERT_FALSE(any_long && (by_lifts || by_box)) << "a long edge certified absent, c = " << c;
+      certified += by_lifts || by_box;
+      if (size < 0.32 * c / std::sqrt(6.0)) {
+        ++short_cells;
+        short_certified += by_lifts;
+      }
+    }
+    // At the threshold itself: one edge exactly c/√6 long (long), and one ulp shorter (not).
+    if (c == 3.0) {
+      const Ik::Point_3 o(0, 0, 0), at(0.5, 0.5, 1.0), in(0.5, 0.5, std::nextafter(1.0, 0.0));
+      const std::array<const Ik::Point_3*, 4> on = {&o, &at, &o, &o}, below = {&o, &in, &o, &o};
+      EXPECT_FALSE(fast.surely_no_long_edge(on, {Offset(), Offset(), Offset(), Offset()}));
+      EXPECT_FALSE(fast.surely_no_long_edge(below, {Offset(), Offset(), Offset(), Offset()})); // too close to tell
+      EXPECT_FALSE(fast.surely_no_long_edge_within(0.5 / std::sqrt(2.0) * 1.5));
+      EXPECT_TRUE(fast.surely_no_long_edge_within(0.35));
+    }
+  }
+  EXPECT_GT(certified, 0);
+  EXPECT_EQ(short_certified, short_cells) << "a short cell (edges below a third of the threshold) not certified";
+}
+
 } // namespace

@@ -41,6 +41,7 @@ public:
   using Tds = typename Tr::Triangulation_data_structure;
   using Vertex_handle = typename Tds::Vertex_handle;
   using Cell_handle = typename Tds::Cell_handle;
+  using Point = typename Tr::Point;
 
   Covering_space() { reset(); }
 
@@ -411,16 +412,17 @@ public:
     const auto& pred = tr.geom_traits().lifted_predicates();
     std::array<Offset, 4> k;
     for (int i = 0; i < 4; ++i) k[std::size_t(i)] = lift(c, i);
-    if (k[0] == k[1] && k[0] == k[2] && k[0] == k[3] &&
-        pred.surely_no_long_edge(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
-                                 c->vertex(3)->point()))
-      return 0; // the usual case, decided without looking at the edges one by one
+    const std::array<const Point*, 4> p = {&c->vertex(0)->point(), &c->vertex(1)->point(),
+                                           &c->vertex(2)->point(), &c->vertex(3)->point()};
+    // The usual cases, decided without looking at the edges one by one.
+    if (k[0] == k[1] && k[0] == k[2] && k[0] == k[3] ? pred.surely_no_long_edge(*p[0], *p[1], *p[2], *p[3])
+                                                     : pred.surely_no_long_edge(p, k))
+      return 0;
     unsigned m = 0;
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
         if ((which >> edge_index(i, j)) & 1u)
-          if (pred.is_long_edge(c->vertex(i)->point(), k[std::size_t(i)], c->vertex(j)->point(),
-                                k[std::size_t(j)]))
+          if (pred.is_long_edge(*p[std::size_t(i)], k[std::size_t(i)], *p[std::size_t(j)], k[std::size_t(j)]))
             m |= 1u << edge_index(i, j);
     return m;
   }

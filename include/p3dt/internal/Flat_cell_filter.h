@@ -55,6 +55,10 @@ public:
     for (int j = 0; j < 3; ++j) d_ = max_abs(max_abs(max_abs(d_, a_[j]), b_[j]), c_[j]);
   }
 
+  /// The largest |coordinate difference| of p1, p2, p3 from p0, as computed (the exact ones are
+  /// at most a factor 1 + 2^-52 larger).
+  double reach() const { return d_; }
+
   /// The sign of the cell's orientation, or 0 if the filter cannot tell.
   int orientation() const {
     if (!(d_ > 1e-50 && d_ < 1e50)) return 0;

@@ -641,7 +641,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           filter.set(p0, p1, p2, p3);
           const int s = filter.orientation();
           if (s < 0 || (s == 0 && !is_positively_oriented(c))) blame(c);
-          if (!maybe_long && !gt_.lifted_predicates().surely_no_long_edge(p0, p1, p2, p3))
+          if (!maybe_long && !gt_.lifted_predicates().surely_no_long_edge_within(filter.reach()))
             maybe_long = covering_.long_edge_mask(*this, c) != 0;
         } else {
           if (!is_positively_oriented(c)) blame(c);

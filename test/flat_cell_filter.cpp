@@ -1,8 +1,9 @@
 // The flat-cell filter (internal/Flat_cell_filter.h) against CGAL's exact predicates: on random
-// cells, nearly flat cells, points near and exactly on the circumsphere, and at scales from
-// 1e-40 to 1e40, every sign it gives is the exact one, and it gives 0 whenever the exact sign
-// is 0. It must also decide almost every well-conditioned case (else it would save nothing).
-// Its reach() bounds the cell's coordinate differences (the pass's long-edge certificate).
+// cells, nearly flat cells, points near and exactly on the circumsphere, cells across the
+// domain's faces (at lifts), and at scales from 1e-40 to 1e40, every sign it gives is the
+// exact one, and it gives 0 whenever the exact sign is 0. It must also decide almost every well-conditioned case (else it would save nothing).
+// Its squared_reach() bounds the cell's squared distances from p0 (the pass's long-edge
+// certificate).
 #include <p3dt/internal/Flat_cell_filter.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -27,11 +28,10 @@ struct Counts {
 void check(const std::array<P, 4>& c, const P& q, Counts& orient, Counts& sphere) {
   p3dt::internal::Flat_cell_filter f;
   f.set(c[0], c[1], c[2], c[3]);
-  // reach() bounds every coordinate difference from c[0] within a factor 1 + 2^-52.
-  const Ek::FT bound = Ek::FT(f.reach()) * (1 + Ek::FT(0x1p-52));
+  // squared_reach() bounds every squared distance from c[0] within a factor 1 + 2^-50.
+  const Ek::FT bound = Ek::FT(f.squared_reach()) * (1 + Ek::FT(0x1p-50));
   for (std::size_t i = 1; i < 4; ++i)
-    for (std::size_t a = 0; a < 3; ++a)
-      ASSERT_LE(CGAL::abs(Ek::FT(c[i][a]) - Ek::FT(c[0][a])), bound);
+    ASSERT_LE(CGAL::squared_distance(exact(c[i]), exact(c[0])), bound);
   const int o = f.orientation();
   const int eo = int(CGAL::orientation(exact(c[0]), exact(c[1]), exact(c[2]), exact(c[3])));
   ++orient.asked;
@@ -121,6 +121,98 @@ TEST(FlatCellFilter, NearlyDegenerateRandomCases) {
   }
   EXPECT_GT(orient.decided, 0);
   EXPECT_GT(sphere.decided, 0);
+}
+
+// Cells across the domain's faces, given by points in [0, c)³ and their lifts: the signs are
+// those of the exact lifted points p + k·c. Small cells around a corner of the domain (so that
+// lifts differ along one to three axes), in boxes of several sizes; queries at random and a few
+// ulps off the circumsphere of cube-corner cells. Without the edge lengths, a query at another
+// lift is not decided.
+TEST(FlatCellFilter, LiftedCellsAcrossTheFaces) {
+  using Offset = std::array<int, 3>;
+  std::mt19937 g(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  Counts orient, sphere, orient_near, sphere_near;
+  for (const double len : {1.0, 3.0, 500.0, 0x1p-30, 0x1p40}) {
+    const std::array<double, 3> edge = {len, len, len};
+    const p3dt::internal::Flat_cell_filter with_edges(edge);
+    // A lifted point x (double, near the domain) as a point in [0, len)³ and its lift.
+    auto wrap = [&](const P& x, P& p, Offset& k) {
+      for (int j = 0; j < 3; ++j) {
+        k[j] = int(std::floor(x[j] / len));
+        p[j] = x[j] - k[j] * len;
+        if (p[j] >= len || p[j] < 0) p[j] = 0; // rounding: some point of the domain
+      }
+    };
+    auto lifted = [&](const P& p, const Offset& k) {
+      return Ek::Point_3(Ek::FT(p[0]) + k[0] * Ek::FT(len), Ek::FT(p[1]) + k[1] * Ek::FT(len),
+                         Ek::FT(p[2]) + k[2] * Ek::FT(len));
+    };
+    auto compare = [&](p3dt::internal::Flat_cell_filter f, const std::array<P, 4>& p,
+                       const std::array<Offset, 4>& k, const P& q, const Offset& kq, Counts& orient,
+                       Counts& sphere) {
+      const std::array<const P*, 4> pp = {&p[0], &p[1], &p[2], &p[3]};
+      f.set(pp, k);
+      const std::array<Ek::Point_3, 4> x = {lifted(p[0], k[0]), lifted(p[1], k[1]), lifted(p[2], k[2]), lifted(p[3], k[3])};
+      for (std::size_t i = 1; i < 4; ++i)
+        ASSERT_LE(CGAL::squared_distance(x[i], x[0]), Ek::FT(f.squared_reach()) * (1 + Ek::FT(0x1p-50)));
+      const int o = f.orientation();
+      ++orient.asked;
+      if (o != 0) {
+        ++orient.decided;
+        ASSERT_EQ(o, int(CGAL::orientation(x[0], x[1], x[2], x[3]))) << "box " << len;
+      }
+      const int sq = f.side_of_oriented_sphere(q, kq);
+      ++sphere.asked;
+      if (sq != 0) {
+        ++sphere.decided;
+        ASSERT_EQ(sq, int(CGAL::side_of_oriented_sphere(x[0], x[1], x[2], x[3], lifted(q, kq)))) << "box " << len;
+      }
+    };
+    for (int t = 0; t < 4000; ++t) {
+      // Around the corner (len, len, len) of the domain, shifted by whole periods.
+      const Offset period = {int(g() % 3) - 1, int(g() % 3) - 1, int(g() % 3) - 1};
+      const double size = len * 0.05;
+      auto around = [&]() {
+        P x;
+        for (int j = 0; j < 3; ++j) x[j] = (1 + period[j]) * len + (u(g) - 0.5) * size;
+        return x;
+      };
+      std::array<P, 4> p;
+      std::array<Offset, 4> k;
+      for (std::size_t i = 0; i < 4; ++i) wrap(around(), p[i], k[i]);
+      P q;
+      Offset kq;
+      wrap(around(), q, kq);
+      compare(with_edges, p, k, q, kq, orient, sphere);
+      // A cube-corner cell straddling the corner, queried a few ulps off its circumsphere.
+      const double h = size * (0.25 + 0.5 * u(g));
+      P o = {len - h / 2, len - h / 2, len - h / 2};
+      const std::array<P, 4> corners = {o, P{o[0] + h, o[1], o[2]}, P{o[0], o[1] + h, o[2]}, P{o[0], o[1], o[2] + h}};
+      for (std::size_t i = 0; i < 4; ++i) wrap(corners[i], p[i], k[i]);
+      P far = {o[0] + h, o[1] + h, o[2] + h};
+      const int ulps = int(g() % 9) - 4;
+      for (int j = 0; j < 3; ++j)
+        for (int s = 0; s < std::abs(ulps); ++s) far[j] = std::nextafter(far[j], ulps > 0 ? 1e300 : -1e300);
+      wrap(far, q, kq);
+      compare(with_edges, p, k, q, kq, orient_near, sphere_near);
+    }
+    // Without the edge lengths: lifts that differ are not decided.
+    p3dt::internal::Flat_cell_filter without;
+    std::array<P, 4> p = {P{0.9 * len, 0.1 * len, 0.1 * len}, P{0.1 * len, 0.1 * len, 0.1 * len},
+                          P{0.9 * len, 0.3 * len, 0.1 * len}, P{0.9 * len, 0.1 * len, 0.3 * len}};
+    const std::array<const P*, 4> pp = {&p[0], &p[1], &p[2], &p[3]};
+    without.set(pp, std::array<Offset, 4>{Offset{0, 0, 0}, Offset{1, 0, 0}, Offset{0, 0, 0}, Offset{0, 0, 0}});
+    EXPECT_EQ(without.orientation(), 0);
+    EXPECT_FALSE(without.squared_reach() < 1e300);
+    p3dt::internal::Flat_cell_filter flat;
+    flat.set(p[0], p[2], p[3], P{0.95 * len, 0.2 * len, 0.2 * len});
+    EXPECT_EQ(flat.side_of_oriented_sphere(P{0.1 * len, 0.2 * len, 0.2 * len}, Offset{1, 0, 0}), 0);
+  }
+  EXPECT_GT(orient.decided * 1000, orient.asked * 999);
+  EXPECT_GT(sphere.decided * 1000, sphere.asked * 999);
+  EXPECT_GT(orient_near.decided * 1000, orient_near.asked * 999); // the cube-corner cells are fat
+  EXPECT_GT(sphere_near.asked, 0);
 }
 
 // Outside 1e-50 < D < 1e50 nothing is decided.

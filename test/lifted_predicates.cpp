@@ -155,8 +155,9 @@ TEST(LiftedPredicates, NoLongEdgeCertificatesAreSound) {
       const std::array<const Ik::Point_3*, 4> on = {&o, &at, &o, &o}, below = {&o, &in, &o, &o};
       EXPECT_FALSE(fast.surely_no_long_edge(on, {Offset(), Offset(), Offset(), Offset()}));
       EXPECT_FALSE(fast.surely_no_long_edge(below, {Offset(), Offset(), Offset(), Offset()})); // too close to tell
-      EXPECT_FALSE(fast.surely_no_long_edge_within(0.5 / std::sqrt(2.0) * 1.5));
-      EXPECT_TRUE(fast.surely_no_long_edge_within(0.35));
+      // Within r of a vertex: edges up to 2r, certified while 24·r² < c² = 9.
+      EXPECT_FALSE(fast.surely_no_long_edge_within(0.376));
+      EXPECT_TRUE(fast.surely_no_long_edge_within(0.37));
     }
   }
   EXPECT_GT(certified, 0);

@@ -17,25 +17,46 @@
 // |fl(O) - O| ≤ γ_8·O⁺ and |fl(F) - F| ≤ γ_17·F⁺, where O⁺, F⁺ are the sums of the monomials'
 // absolute values. With D ≥ every |difference|, O⁺ ≤ 6D³ and F⁺ ≤ 72D⁵, so the errors are below
 // 5.33e-15·D³ and 1.36e-13·D⁵; the filters use 6e-15 and 1.5e-13, which also cover the
-// rounding of D (computed from rounded differences) and of its powers. Only 1e-50 < D < 1e50 is
+// rounding of D and of its powers. D is the largest length among a, b, c (and d), from the
+// squared lengths the determinants need anyway: it bounds every coordinate, at one square root
+// instead of nine absolute values. Only 1e-50 < D < 1e50 is
 // decided: then nothing overflows, and the absolute error of an underflowing product
 // (≤ 2^-1075, times at most 72·max(1, D)⁴ downstream) is negligible against the bounds. A value
 // within its bound is reported as 0, "not decided": the caller asks the exact predicate. A
 // nonzero answer is exact.
+//
+// A cell across the domain's faces (vertices at different lifts k_i, edge lengths c) is taken
+// the same way, on the differences of its lifted points: (p_i − p_0) + (k_i − k_0)·c. Along an
+// axis where the lifts differ, a difference costs three roundings of terms up to |t1| + |t2|
+// (the two summands), not of the difference, so its error E ≤ 4u(|t1| + |t2| + |d̃|) is
+// bounded apart; with E on every entry, each monomial of O moves by at most (D+E)³ − D³ ≤
+// 3E(D+E)² and each of F by at most 5E(D+E)⁴, and the bounds above grow by 18E(D+E)² and
+// 360E(D+E)⁴ (used with 1% to spare for their own rounding). Where the lifts agree, E = 0.
 #ifndef P3DT_INTERNAL_FLAT_CELL_FILTER_H
 #define P3DT_INTERNAL_FLAT_CELL_FILTER_H
 
 #include <CGAL/number_utils.h>
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace p3dt {
 namespace internal {
 
 class Flat_cell_filter {
 public:
-  /// Takes the cell's four points, whose coordinates must be doubles (the bounds assume exact
-  /// inputs).
+  /// Without the domain's edge lengths, a query at another lift than the cell's is not decided.
+  Flat_cell_filter() = default;
+  /// With the domain's edge lengths (doubles, as the coordinates), for cells and queries at
+  /// any lifts.
+  template <class Edges>
+  explicit Flat_cell_filter(const Edges& edge) {
+    for (int j = 0; j < 3; ++j) edge_[j] = CGAL::to_double(edge[std::size_t(j)]);
+  }
+
+  /// Takes the cell's four points, all at lift 0, whose coordinates must be doubles (the
+  /// bounds assume exact inputs).
   template <class Point>
   void set(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
     for (int j = 0; j < 3; ++j) {
@@ -43,7 +64,59 @@ public:
       a_[j] = CGAL::to_double(p1[j]) - o_[j];
       b_[j] = CGAL::to_double(p2[j]) - o_[j];
       c_[j] = CGAL::to_double(p3[j]) - o_[j];
+      k0_[j] = 0;
     }
+    e_ = 0;
+    finish();
+  }
+
+  /// Takes a cell whose vertex i is p[i] at lift k[i].
+  template <class Point, class Offset>
+  void set(const std::array<const Point*, 4>& p, const std::array<Offset, 4>& k) {
+    for (int j = 0; j < 3; ++j) {
+      o_[j] = CGAL::to_double((*p[0])[j]);
+      k0_[j] = k[0][j];
+    }
+    e_ = max(difference(*p[1], k[1], a_), max(difference(*p[2], k[2], b_), difference(*p[3], k[3], c_)));
+    finish();
+  }
+
+  /// A bound on the squared distances of p1, p2, p3 from p0 (of the lifted points), as
+  /// computed: the exact ones are at most a factor 1 + 2^-50 larger.
+  double squared_reach() const {
+    if (e_ == 0) return d2_;
+    const double r = d_ + 1.7321 * e_; // an error e on each coordinate: √3·e on the length
+    return r * r;
+  }
+
+  /// The sign of the cell's orientation, or 0 if the filter cannot tell.
+  int orientation() const {
+    if (!(d_ > 1e-50 && d_ < 1e50)) return 0;
+    double bound = 6e-15 * (d_ * d_ * d_);
+    if (e_ != 0) bound += 18.2 * e_ * ((d_ + e_) * (d_ + e_));
+    return vol_ > bound ? 1 : (vol_ < -bound ? -1 : 0);
+  }
+
+  /// The sign of side_of_oriented_sphere(p0, p1, p2, p3, q), or 0 if the filter cannot tell
+  /// (q at the lift of p0).
+  template <class Point>
+  int side_of_oriented_sphere(const Point& q) const {
+    double d[3];
+    for (int j = 0; j < 3; ++j) d[j] = CGAL::to_double(q[j]) - o_[j];
+    return side(d, e_);
+  }
+
+  /// The same for the query q at lift kq.
+  template <class Point, class Offset>
+  int side_of_oriented_sphere(const Point& q, const Offset& kq) const {
+    double d[3];
+    const double e = difference(q, kq, d);
+    return side(d, e > e_ ? e : e_);
+  }
+
+private:
+  // The rest of set(): what the queries share.
+  void finish() {
     double bc[3], ca[3], ab[3];
     cross(b_, c_, bc);
     cross(c_, a_, ca);
@@ -51,52 +124,64 @@ public:
     const double la = dot(a_, a_), lb = dot(b_, b_), lc = dot(c_, c_);
     for (int j = 0; j < 3; ++j) n_[j] = la * bc[j] + lb * ca[j] + lc * ab[j];
     vol_ = dot(a_, bc);
-    d_ = 0;
-    for (int j = 0; j < 3; ++j) d_ = max_abs(max_abs(max_abs(d_, a_[j]), b_[j]), c_[j]);
+    d2_ = max(la, max(lb, lc));
+    // A NaN entry (lifts without edge lengths) makes vol_ NaN but may be skipped by max: then
+    // D is NaN too, and nothing is decided or certified.
+    if (!(vol_ == vol_)) d2_ = std::nan("");
+    d_ = std::sqrt(d2_);
   }
 
-  /// The largest |coordinate difference| of p1, p2, p3 from p0, as computed (the exact ones are
-  /// at most a factor 1 + 2^-52 larger).
-  double reach() const { return d_; }
-
-  /// The sign of the cell's orientation, or 0 if the filter cannot tell.
-  int orientation() const {
-    if (!(d_ > 1e-50 && d_ < 1e50)) return 0;
-    const double bound = 6e-15 * (d_ * d_ * d_);
-    return vol_ > bound ? 1 : (vol_ < -bound ? -1 : 0);
-  }
-
-  /// The sign of side_of_oriented_sphere(p0, p1, p2, p3, q), or 0 if the filter cannot tell.
-  template <class Point>
-  int side_of_oriented_sphere(const Point& q) const {
-    double d[3], m = d_;
-    for (int j = 0; j < 3; ++j) {
-      d[j] = CGAL::to_double(q[j]) - o_[j];
-      m = max_abs(m, d[j]);
-    }
+  // The sign of F for the query's difference d, whose entries (and the cell's) err by at most e.
+  int side(const double* d, double e) const {
+    const double dd = dot(d, d);
+    const double m2 = max(d2_, dd), m = std::sqrt(m2);
     if (!(m > 1e-50 && m < 1e50)) return 0;
-    const double f = dot(n_, d) - vol_ * dot(d, d);
-    const double m2 = m * m;
-    const double bound = 1.5e-13 * (m2 * m2 * m);
+    const double f = dot(n_, d) - vol_ * dd;
+    double bound = 1.5e-13 * (m2 * m2 * m);
+    if (e != 0) {
+      const double w = (m + e) * (m + e);
+      bound += 364 * e * (w * w);
+    }
     return f > bound ? 1 : (f < -bound ? -1 : 0);
   }
 
-private:
+  // d = (q − p0) + (kq − k0)·edge, lifted (only along the axes where the lifts differ); returns
+  // the bound on its entries' extra error (0 where the lifts agree: that rounding is counted in
+  // the γ's).
+  template <class Point, class Offset>
+  double difference(const Point& q, const Offset& kq, double* d) const {
+    constexpr double u = 1.0 / 9007199254740992.0; // 2^-53
+    double e = 0;
+    for (int j = 0; j < 3; ++j) {
+      const double t1 = CGAL::to_double(q[j]) - o_[j];
+      const int dk = kq[j] - k0_[j];
+      if (dk == 0) {
+        d[j] = t1;
+        continue;
+      }
+      const double t2 = double(dk) * edge_[j];
+      d[j] = t1 + t2;
+      e = max(e, 4 * u * (std::fabs(t1) + std::fabs(t2) + std::fabs(d[j])));
+    }
+    return e;
+  }
+
   static void cross(const double* x, const double* y, double* r) {
     r[0] = x[1] * y[2] - x[2] * y[1];
     r[1] = x[2] * y[0] - x[0] * y[2];
     r[2] = x[0] * y[1] - x[1] * y[0];
   }
-  // max(m, |x|) without std::fmax, which is a library call (it must handle NaN; there is
-  // none here: with a NaN, every comparison below is false and nothing is decided).
-  static double max_abs(double m, double x) {
-    const double a = std::fabs(x);
-    return a > m ? a : m;
-  }
+  // Without std::fmax, a library call (for its NaN rules; where a NaN can come, the callers
+  // see to it).
+  static double max(double x, double y) { return x > y ? x : y; }
   static double dot(const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
 
   double o_[3] = {0, 0, 0}, a_[3] = {0, 0, 0}, b_[3] = {0, 0, 0}, c_[3] = {0, 0, 0}, n_[3] = {0, 0, 0};
-  double vol_ = 0, d_ = 0;
+  double vol_ = 0, d_ = 0, d2_ = 0; // D and D²
+  double e_ = 0;                    // the lifted differences' extra error (0 if flat)
+  // Unknown edge lengths are NaN: a difference across lifts is then NaN and nothing decided.
+  double edge_[3] = {std::nan(""), std::nan(""), std::nan("")};
+  int k0_[3] = {0, 0, 0};
 };
 
 } // namespace internal

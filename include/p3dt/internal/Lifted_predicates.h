@@ -192,35 +192,39 @@ public:
     }
   }
 
-  /// A certificate from a bound on the cell's reach: if each coordinate of each vertex,
-  /// relative to one of them, is at most r in absolute value (exactly), every edge is at most
-  /// 2r per coordinate and 6·|e|² ≤ 72·r² < c_min² suffices. The margin (about 45u) covers the
-  /// rounding of the products and a few roundings in the caller's r. false: not certified.
-  bool surely_no_long_edge_within(double r) const {
+  /// A certificate from a bound on the cell's reach: if every vertex lies within distance r
+  /// of one of them (r² ≤ r2 exactly), every edge is at most 2r long and 6·|e|² ≤ 24·r2 < c_min²
+  /// suffices. The margin (about 45u) covers the rounding of the products and a few roundings
+  /// in the caller's r2. false: not certified.
+  bool surely_no_long_edge_within(double r2) const {
     if constexpr (std::is_same_v<FT, double>) {
       const double rhs = cmin_ * cmin_;
-      return rhs > 1e-250 && rhs < 1e250 && 72 * r * r * (1 + 1e-14) < rhs * (1 - 1e-14);
+      return rhs > 1e-250 && rhs < 1e250 && 24 * r2 * (1 + 1e-14) < rhs * (1 - 1e-14);
     } else {
-      (void)r;
+      (void)r2;
       return false;
     }
   }
 
   /// The same certificate for a cell at any lifts (a cell across the domain's faces): vertex
   /// i's reach from vertex 0 is d = (p_i − p_0) + (k_i − k_0)·c per coordinate, computed with
-  /// three roundings as in is_long_edge(), so |d̃| + 4u(|t1| + |t2| + |d̃|) bounds the exact |d|.
+  /// three roundings as in is_long_edge(), so |d̃| + 4u(|t1| + |t2| + |d̃|) bounds the exact |d|
+  /// (and the sum of their squares the squared distance, up to its own roundings).
   bool surely_no_long_edge(const std::array<const Point*, 4>& p, const std::array<Offset, 4>& k) const {
     if constexpr (std::is_same_v<FT, double>) {
       constexpr double u = 1.0 / 9007199254740992.0; // 2^-53
-      double r = 0;
-      for (std::size_t i = 1; i < 4; ++i)
+      double r2 = 0;
+      for (std::size_t i = 1; i < 4; ++i) {
+        double s = 0;
         for (int a = 0; a < 3; ++a) {
           const double t1 = (*p[i])[a] - (*p[0])[a], t2 = double(k[i][a] - k[0][a]) * c_[std::size_t(a)];
           const double d = std::fabs(t1 + t2);
           const double b = d + 4 * u * (std::fabs(t1) + std::fabs(t2) + d);
-          r = b > r ? b : r;
+          s += b * b;
         }
-      return surely_no_long_edge_within(r);
+        r2 = s > r2 ? s : r2;
+      }
+      return surely_no_long_edge_within(r2);
     } else {
       (void)p;
       (void)k;

@@ -615,8 +615,9 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // the recount of all cells at the end is not needed (unless those are a quarter of all:
       // then the recount, in the cells' order, costs no more than their scattered tests).
       bool maybe_long = covering_.long_edge_incidences() != 0;
-      constexpr bool use_flat_filter = std::is_same<FT, double>::value;
-      internal::Flat_cell_filter filter;
+      constexpr bool use_filter = std::is_same<FT, double>::value;
+      const auto& pred = gt_.lifted_predicates();
+      internal::Flat_cell_filter filter(pred.edge_lengths());
       std::size_t bad = 0, seen = 0;
       const std::size_t n_cells = tds_.number_of_cells();
       const auto end = tds_.cells_end();
@@ -629,19 +630,20 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           break;
         }
         if (ahead != end) internal::prefetch_neighbours(ahead++);
-        // A cell inside the domain (all offsets zero; most cells) goes through the filter,
-        // which shares its work between the orientation and the facet tests; the exact
-        // predicates decide what it cannot.
-        const bool flat = use_flat_filter && (c->offset_word() & internal::cell_offsets_field()) == 0;
-        if (flat) {
-          const Point& p0 = c->vertex(0)->point();
-          const Point& p1 = c->vertex(1)->point();
-          const Point& p2 = c->vertex(2)->point();
-          const Point& p3 = c->vertex(3)->point();
-          filter.set(p0, p1, p2, p3);
+        // Each cell goes through the filter, which shares its work between the orientation and
+        // the facet tests; the exact predicates decide what it cannot. Most cells lie inside
+        // the domain (all offsets zero: flat), the others are taken at their lifts.
+        const bool flat = (c->offset_word() & internal::cell_offsets_field()) == 0;
+        if (use_filter) {
+          const std::array<const Point*, 4> p = {&c->vertex(0)->point(), &c->vertex(1)->point(),
+                                                 &c->vertex(2)->point(), &c->vertex(3)->point()};
+          if (flat)
+            filter.set(*p[0], *p[1], *p[2], *p[3]);
+          else
+            filter.set(p, std::array<Offset, 4>{get_offset(c, 0), get_offset(c, 1), get_offset(c, 2), get_offset(c, 3)});
           const int s = filter.orientation();
           if (s < 0 || (s == 0 && !is_positively_oriented(c))) blame(c);
-          if (!maybe_long && !gt_.lifted_predicates().surely_no_long_edge_within(filter.reach()))
+          if (!maybe_long && !pred.surely_no_long_edge_within(filter.squared_reach()))
             maybe_long = covering_.long_edge_mask(*this, c) != 0;
         } else {
           if (!is_positively_oriented(c)) blame(c);
@@ -651,8 +653,14 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           const Cell_handle n = c->neighbor(i);
           if (!std::less<const Cell*>()(&*c, &*n)) continue;
           int side = 0; // of the sphere of c, where n's opposite vertex lies (0: ask the predicate)
-          if (flat && (n->offset_word() & internal::cell_offsets_field()) == 0)
-            side = filter.side_of_oriented_sphere(n->vertex(n->index(c))->point());
+          if (use_filter) {
+            const int mi = n->index(c);
+            const Point& q = n->vertex(mi)->point();
+            if (flat && (n->offset_word() & internal::cell_offsets_field()) == 0)
+              side = filter.side_of_oriented_sphere(q);
+            else // the lift of n's vertex in c's frame
+              side = filter.side_of_oriented_sphere(q, get_offset(n, mi) - frame_shift(c, i, n));
+          }
           if (side > 0 || (side == 0 && !internal::Flip_repair<Self>::is_locally_delaunay(*this, c, i))) {
             flips_.push(c, i);
             ++bad;

@@ -40,9 +40,10 @@ public:
 
   /// Offset of vertex `i` (0..3) in units of the stored torus's period.
   Offset offset(int i) const { return internal::unpack_offset(word_, i); }
-  /// Sets the four offsets, translated so that their component-wise minimum is zero.
+  /// Sets the four offsets, translated so that their component-wise minimum is zero (the
+  /// long-edge mask and the flags stay).
   void set_offsets(const std::array<Offset, 4>& o) {
-    word_ = internal::pack_long_edge_mask(internal::pack_normalized(o), long_edge_mask());
+    word_ = internal::pack_normalized(o) | (word_ & ~internal::cell_offsets_field());
   }
   std::uint32_t offset_word() const { return word_; }
   void set_offset_word(std::uint32_t w) { word_ = w; }

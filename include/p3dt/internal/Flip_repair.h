@@ -25,7 +25,7 @@
 // Undo without allocating: each cell is recorded (vertices, neighbours, offset word) in a
 // journal before a flip changes it, the cells a 3→2 flip drops are kept aside (marked dead by a
 // null vertex 0) instead of deleted, and the cells created are listed. undo() restores the
-// records in reverse order and deletes the created cells; commit() deletes the dead ones.
+// records and deletes the created cells; commit() deletes the dead ones.
 #ifndef P3DT_INTERNAL_FLIP_REPAIR_H
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
@@ -68,7 +68,6 @@ public:
     created_.clear();
     dead_.clear();
     new_edges_.clear();
-    moved_.clear();
     stats_ = Statistics();
   }
   const Statistics& statistics() const { return stats_; }
@@ -94,12 +93,12 @@ public:
            CGAL::ON_NEGATIVE_SIDE;
   }
 
-  /// Records c before its caller changes it (its offsets), so that undo() restores it too.
+  /// Records c before its caller changes its offsets, so that undo() restores it too. (A
+  /// change of points is the caller's to undo, and to check: commit_unless_any_changed() does
+  /// not know of it.)
   void will_change(Cell_handle c) {
     reserve_room(journal_, 1);
-    reserve_room(moved_, 1);
     record(c);
-    moved_.push_back(c);
   }
 
   void push(Cell_handle c, int i) {
@@ -162,12 +161,11 @@ public:
   /// How many cells were changed or created since start() (dropped ones included).
   std::size_t changed_cells() const { return journal_.size() + created_.size(); }
 
-  /// Commits (as commit()) unless f holds for a live cell whose geometry may differ from what
-  /// it was at start(): a created cell, a cell given to will_change() (its points or offsets
-  /// changed), or a recorded cell whose vertices or offsets are no longer those of its record.
-  /// A cell recorded only because a flip relinked one of its neighbours (most of the journal)
-  /// is not asked. Returns whether it committed; if not, the flips stand uncommitted (some
-  /// cells unmarked already, which commit() and undo() allow).
+  /// Commits (as commit()) unless f holds for a live cell whose vertices or offsets may differ
+  /// from what they were at start(): a created cell, or a recorded cell that is no longer the
+  /// simplex of its record. (Cells whose points moved are the caller's to ask.) Returns whether
+  /// it committed; if not, the flips stand uncommitted (some cells unmarked already, which
+  /// commit() and undo() allow).
   template <class F>
   bool commit_unless_any_changed(Tr& tr, F f) {
     for (const Record& r : journal_)
@@ -176,8 +174,6 @@ public:
         if (!same_simplex(r) && f(r.cell)) return false;
       }
     for (const Cell_handle& c : created_)
-      if (!is_dead(c) && f(c)) return false;
-    for (const Cell_handle& c : moved_)
       if (!is_dead(c) && f(c)) return false;
     commit_created_and_dead(tr); // the journal's cells are unmarked already
     return true;
@@ -220,10 +216,11 @@ private:
     Vertex_handle u, w;
   };
 
-  // A cell is recorded once, before its first change: bit 31 of its word (outside the offsets
-  // and the long-edge mask) says it was. Created cells carry the bit from the start.
+  // A cell is recorded once, before its first change: bit 31 of its word (a flag: outside the
+  // offsets and the long-edge mask, kept by set_offsets) says it was, so that every record holds
+  // the cell as it was at start(). Created cells carry the bit from the start (no record).
   static constexpr std::uint32_t recorded_bit = std::uint32_t(1) << 31;
-  static_assert(long_edge_mask_shift + long_edge_mask_bits <= 31, "the recorded bit is taken");
+  static_assert((cell_flags_field() & recorded_bit) != 0, "the recorded bit is not a flag");
   static void mark(Cell_handle c) { c->set_offset_word(c->offset_word() | recorded_bit); }
   static void unmark(Cell_handle c) { c->set_offset_word(c->offset_word() & ~recorded_bit); }
 
@@ -358,7 +355,6 @@ private:
       for (int j = 0; j < 4; ++j) x->set_vertex(j, v[std::size_t(j)]);
       x->set_vertex(f[t], e);
       x->set_offsets(kt[t]);
-      mark(x);
       x->set_neighbor(i, out_n[t]);
       x->set_neighbor(f[t], out_c[t]);
       for (std::size_t u = 0; u < 3; ++u)
@@ -435,7 +431,6 @@ private:
       for (int j = 0; j < 4; ++j) x->set_vertex(j, v[std::size_t(j)]);
       x->set_vertex(g[t], e);
       x->set_offsets(kt[t]);
-      mark(x);
       x->set_neighbor(g[t], out_c[t]);
       x->set_neighbor(i, out_n[t]);
       x->set_neighbor(j0, out_3[t]);
@@ -462,7 +457,7 @@ private:
 
   std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
   std::vector<Record> journal_;
-  std::vector<Cell_handle> created_, dead_, moved_; // moved_: given to will_change()
+  std::vector<Cell_handle> created_, dead_;
   std::vector<New_edge> new_edges_;
   Statistics stats_;
 };

@@ -105,6 +105,9 @@ constexpr std::uint32_t long_edge_mask_field() {
   return low_bits(long_edge_mask_bits) << long_edge_mask_shift;
 }
 static_assert(long_edge_mask_shift + long_edge_mask_bits <= 32, "cell word overflow");
+/// The bits above the mask: flags of an algorithm at work (Flip_repair's "recorded"), kept by
+/// a change of offsets.
+constexpr std::uint32_t cell_flags_field() { return ~(cell_offsets_field() | long_edge_mask_field()); }
 
 /// Index (0..5) of the edge (i, j) of a cell, i != j.
 constexpr int edge_index(int i, int j) {

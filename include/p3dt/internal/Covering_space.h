@@ -410,13 +410,16 @@ public:
   /// The long edges of c among those in `which` (a mask of edge indices).
   unsigned long_edge_mask(const Tr& tr, Cell_handle c, unsigned which = 0x3Fu) const {
     const auto& pred = tr.geom_traits().lifted_predicates();
-    std::array<Offset, 4> k;
-    for (int i = 0; i < 4; ++i) k[std::size_t(i)] = lift(c, i);
     const std::array<const Point*, 4> p = {&c->vertex(0)->point(), &c->vertex(1)->point(),
                                            &c->vertex(2)->point(), &c->vertex(3)->point()};
-    // The usual cases, decided without looking at the edges one by one.
-    if (k[0] == k[1] && k[0] == k[2] && k[0] == k[3] ? pred.surely_no_long_edge(*p[0], *p[1], *p[2], *p[3])
-                                                     : pred.surely_no_long_edge(p, k))
+    // The usual cases, decided without looking at the edges one by one: a cell inside the
+    // domain of the 1-sheeted torus (all lifts zero: most cells), then any other.
+    const bool flat = copies_ == 1 && (c->offset_word() & cell_offsets_field()) == 0;
+    if (flat && pred.surely_no_long_edge(*p[0], *p[1], *p[2], *p[3])) return 0;
+    std::array<Offset, 4> k;
+    for (int i = 0; i < 4; ++i) k[std::size_t(i)] = lift(c, i);
+    if (!flat && (k[0] == k[1] && k[0] == k[2] && k[0] == k[3] ? pred.surely_no_long_edge(*p[0], *p[1], *p[2], *p[3])
+                                                               : pred.surely_no_long_edge(p, k)))
       return 0;
     unsigned m = 0;
     for (int i = 0; i < 4; ++i)

@@ -172,13 +172,22 @@ public:
   const std::array<Exact, 3>& exact_edge_lengths() const { return ce_; }
 
   /// A quick certificate that no edge of the tetrahedron p0p1p2p3 (all four at the same lift)
-  /// is long: every edge is a diagonal of a sub-box of the bounding box, so 6·diag² < c_min²
-  /// suffices. With u = 2^-53 the computed extents and their sum of squares are within a
-  /// factor (1 + 12u) of the true ones; the margin of 64u covers that and the final products.
-  /// false means "not certified" (then ask is_long_edge() per edge).
+  /// is long. First by the reach (below): the squared distances from p0, computed with four
+  /// roundings each, are within a factor 1 + 5u of the true ones. Else by the bounding box:
+  /// every edge is a diagonal of a sub-box of it, so 6·diag² < c_min² suffices. With u = 2^-53
+  /// the computed extents and their sum of squares are within a factor (1 + 12u) of the true
+  /// ones; the margin of 64u covers that and the final products. false means "not certified"
+  /// (then ask is_long_edge() per edge).
   bool surely_no_long_edge(const Point& p0, const Point& p1, const Point& p2, const Point& p3) const {
     if constexpr (std::is_same_v<FT, double>) {
       constexpr double u = 1.0 / 9007199254740992.0; // 2^-53
+      auto squared_distance = [&p0](const Point& q) {
+        const double x = q.x() - p0.x(), y = q.y() - p0.y(), z = q.z() - p0.z();
+        return x * x + y * y + z * z;
+      };
+      const double r1 = squared_distance(p1), r2 = squared_distance(p2), r3 = squared_distance(p3);
+      const double r = r1 > r2 ? (r1 > r3 ? r1 : r3) : (r2 > r3 ? r2 : r3);
+      if (surely_no_long_edge_within(r)) return true; // its margin covers the 5u
       double s = 0;
       for (int a = 0; a < 3; ++a) {
         const double lo = std::min(std::min(p0[a], p1[a]), std::min(p2[a], p3[a]));

@@ -194,8 +194,13 @@ int main(int argc, char** argv) {
     else md << r.flips << " | " << r.one_by_one << " | ";
     md << r.rebuild << " | ";
     if (r.cgal >= 0) md << r.cgal << " | "; else md << "— | ";
-    md << std::setprecision(2) << r.rebuild / r.bulk << " | ";
-    if (r.cgal >= 0) md << r.cgal / r.bulk << " |\n"; else md << "— |\n";
+    // Two significant digits below 100, whole numbers above (no exponent: 1e+02).
+    auto ratio = [&md](double x) { md << std::setprecision(x < 100 ? 2 : 0) << (x < 100 ? std::defaultfloat : std::fixed) << x << std::defaultfloat; };
+    ratio(r.rebuild / r.bulk);
+    md << " | ";
+    if (r.cgal >= 0) ratio(r.cgal / r.bulk);
+    else md << "—";
+    md << " |\n";
   }
   std::cout << '\n' << md.str();
   if (!markdown.empty()) std::ofstream(markdown) << md.str();

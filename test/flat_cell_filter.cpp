@@ -25,7 +25,7 @@ struct Counts {
 };
 
 // Checks both answers of the filter for the cell c[0..3] and the query q against exact signs.
-void check(const std::array<P, 4>& c, const P& q, Counts& orient, Counts& sphere) {
+void check(const std::array<P, 4>& c, const P& q, Counts& orient, Counts& sphere, Counts* one_shot = nullptr) {
   p3dt::internal::Flat_cell_filter f;
   f.set(c[0], c[1], c[2], c[3]);
   // squared_reach() bounds every squared distance from c[0] within a factor 1 + 2^-50.
@@ -46,20 +46,28 @@ void check(const std::array<P, 4>& c, const P& q, Counts& orient, Counts& sphere
     ++sphere.decided;
     ASSERT_EQ(s, es) << "query " << q[0] << " " << q[1] << " " << q[2];
   }
+  // The one-shot form (filtered_side_of_oriented_sphere): every sign it gives is exact too.
+  const int one = p3dt::internal::filtered_side_of_oriented_sphere(c[0], c[1], c[2], c[3], q);
+  if (one_shot != nullptr) ++one_shot->asked;
+  if (one != 0) {
+    if (one_shot != nullptr) ++one_shot->decided;
+    ASSERT_EQ(one, es) << "one-shot, query " << q[0] << " " << q[1] << " " << q[2];
+  }
 }
 
 TEST(FlatCellFilter, RandomCellsAreDecidedAndRight) {
   std::mt19937 g(1);
   std::uniform_real_distribution<double> u(0, 1);
-  Counts orient, sphere;
+  Counts orient, sphere, one_shot;
   for (int t = 0; t < 20000; ++t) {
     std::array<P, 4> c;
     for (P& p : c) p = {u(g), u(g), u(g)};
     const P q = {u(g), u(g), u(g)};
-    check(c, q, orient, sphere);
+    check(c, q, orient, sphere, &one_shot);
   }
   EXPECT_GT(orient.decided * 1000, orient.asked * 999);
   EXPECT_GT(sphere.decided * 1000, sphere.asked * 999);
+  EXPECT_GT(one_shot.decided * 1000, one_shot.asked * 999);
 }
 
 // Small cells far from the origin, as in a dense simulation box: the differences lose no bits

@@ -184,6 +184,37 @@ private:
   int k0_[3] = {0, 0, 0};
 };
 
+/// The same test for one query, when nothing is shared: the sign of
+/// side_of_oriented_sphere(p0, p1, p2, p3, q) (doubles), or 0 if it cannot tell. F is evaluated
+/// as la(b×c)·d + lb(c×a)·d + lc(a×b)·d − O·|d|², with the same 17 roundings per monomial at
+/// most, so the same bound holds; about 90 flops, against about 190 instructions for CGAL's
+/// semi-static filter, which also sorts the coordinates' ranges.
+template <class Point>
+int filtered_side_of_oriented_sphere(const Point& p0, const Point& p1, const Point& p2, const Point& p3,
+                                     const Point& q) {
+  const double ox = CGAL::to_double(p0[0]), oy = CGAL::to_double(p0[1]), oz = CGAL::to_double(p0[2]);
+  const double ax = CGAL::to_double(p1[0]) - ox, ay = CGAL::to_double(p1[1]) - oy, az = CGAL::to_double(p1[2]) - oz;
+  const double bx = CGAL::to_double(p2[0]) - ox, by = CGAL::to_double(p2[1]) - oy, bz = CGAL::to_double(p2[2]) - oz;
+  const double cx = CGAL::to_double(p3[0]) - ox, cy = CGAL::to_double(p3[1]) - oy, cz = CGAL::to_double(p3[2]) - oz;
+  const double dx = CGAL::to_double(q[0]) - ox, dy = CGAL::to_double(q[1]) - oy, dz = CGAL::to_double(q[2]) - oz;
+  const double la = ax * ax + ay * ay + az * az, lb = bx * bx + by * by + bz * bz;
+  const double lc = cx * cx + cy * cy + cz * cz, ld = dx * dx + dy * dy + dz * dz;
+  const double bcx = by * cz - bz * cy, bcy = bz * cx - bx * cz, bcz = bx * cy - by * cx;
+  const double cax = cy * az - cz * ay, cay = cz * ax - cx * az, caz = cx * ay - cy * ax;
+  const double abx = ay * bz - az * by, aby = az * bx - ax * bz, abz = ax * by - ay * bx;
+  const double vol = ax * bcx + ay * bcy + az * bcz;
+  const double f = la * (bcx * dx + bcy * dy + bcz * dz) + lb * (cax * dx + cay * dy + caz * dz) +
+                   lc * (abx * dx + aby * dy + abz * dz) - vol * ld;
+  const double x = la > lb ? la : lb, y = lc > ld ? lc : ld;
+  const double m2 = x > y ? x : y; // D²
+  // |F| > 1.5e-13·D⁵ compared squared (no square root): for 1e-30 < D < 1e30 neither side
+  // overflows nor leaves the normal range, and the few roundings of the squares are far inside
+  // the bound's 10% of slack (1.36e-13 needed).
+  if (!(m2 > 1e-60 && m2 < 1e60)) return 0; // also NaN
+  const double m4 = m2 * m2;
+  return f * f > 2.25e-26 * (m4 * m4 * m2) ? (f > 0 ? 1 : -1) : 0;
+}
+
 } // namespace internal
 } // namespace p3dt
 

@@ -29,6 +29,7 @@
 #ifndef P3DT_INTERNAL_FLIP_REPAIR_H
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
+#include <p3dt/internal/Flat_cell_filter.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Tds_journal.h>
 
@@ -38,6 +39,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -80,10 +82,17 @@ public:
     const int mi = n->index(c);
     const Point& q = n->vertex(mi)->point();
     const bool flat = ((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0;
-    if (flat) { // both cells inside the domain: the kernel's filtered predicate first
-      const CGAL::Oriented_side s = typename Tr::Geom_traits::Kernel().side_of_oriented_sphere_3_object()(
-          c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point(), q);
-      if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_NEGATIVE_SIDE;
+    if (flat) { // both cells inside the domain: a floating-point filter first
+      const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(), &p2 = c->vertex(2)->point(),
+                  &p3 = c->vertex(3)->point();
+      if constexpr (std::is_same<typename Tr::FT, double>::value) {
+        const int s = filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
+        if (s != 0) return s < 0;
+      } else {
+        const CGAL::Oriented_side s =
+            typename Tr::Geom_traits::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
+        if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_NEGATIVE_SIDE;
+      }
     }
     const Offset kq = tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
     return pred.side_of_oriented_sphere_perturbed(c->vertex(0)->point(), tr.get_offset(c, 0),

@@ -538,9 +538,15 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::in_conflict(Cell_handle c, c
               &p2 = c->vertex(2)->point(), &p3 = c->vertex(3)->point();
   if (kq.is_null() && covering_.copies() == 1 &&
       (c->offset_word() & internal::cell_offsets_field()) == 0) {
-    // All five lifts are zero: straight to the kernel's filtered predicate.
-    const CGAL::Oriented_side s = typename Gt::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
-    if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_POSITIVE_SIDE;
+    // All five lifts are zero: a floating-point filter on the points themselves (doubles), or
+    // the kernel's filtered predicate.
+    if constexpr (std::is_same<FT, double>::value) {
+      const int s = internal::filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
+      if (s != 0) return s > 0;
+    } else {
+      const CGAL::Oriented_side s = typename Gt::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
+      if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_POSITIVE_SIDE;
+    }
   }
   return pred.side_of_oriented_sphere_perturbed(p0, get_offset(c, 0), p1, get_offset(c, 1), p2,
                                                 get_offset(c, 2), p3, get_offset(c, 3), q,

@@ -187,8 +187,8 @@ private:
 /// The same test for one query, when nothing is shared: the sign of
 /// side_of_oriented_sphere(p0, p1, p2, p3, q) (doubles), or 0 if it cannot tell. F is evaluated
 /// as la(b×c)·d + lb(c×a)·d + lc(a×b)·d − O·|d|², with the same 17 roundings per monomial at
-/// most, so the same bound holds; about 90 flops, against about 190 instructions for CGAL's
-/// semi-static filter, which also sorts the coordinates' ranges.
+/// most, so the same bound holds. About 90 flops, 160 instructions in all (callgrind), against
+/// 195 for CGAL's semi-static filter, which also sorts the coordinates' ranges.
 template <class Point>
 int filtered_side_of_oriented_sphere(const Point& p0, const Point& p1, const Point& p2, const Point& p3,
                                      const Point& q) {

@@ -1,9 +1,10 @@
 // The flat-cell filter (internal/Flat_cell_filter.h) against CGAL's exact predicates: on random
 // cells, nearly flat cells, points near and exactly on the circumsphere, cells across the
 // domain's faces (at lifts), and at scales from 1e-40 to 1e40, every sign it gives is the
-// exact one, and it gives 0 whenever the exact sign is 0. It must also decide almost every well-conditioned case (else it would save nothing).
-// Its squared_reach() bounds the cell's squared distances from p0 (the pass's long-edge
-// certificate).
+// exact one, and it gives 0 whenever the exact sign is 0. It must also decide almost every
+// well-conditioned case (else it would save nothing). Its squared_reach() bounds the cell's
+// squared distances from p0 (the pass's long-edge certificate). The one-shot
+// filtered_side_of_oriented_sphere is checked on the same cases.
 #include <p3dt/internal/Flat_cell_filter.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>

@@ -449,7 +449,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // every vertex back the old triangulation would be restored, so this ends.
       // A turned cell blames one vertex, the one that moved farthest (the cell is checked
       // again after that one is back, and blames the next if need be).
-      std::vector<char> mobile = moved, was_held(nv, 0);
+      std::vector<char> mobile = moved, ever_held(nv, 0);
       std::size_t n_held = 0;
       bool hopeless = false;
       std::vector<double> travel(nv, 0.0);
@@ -468,14 +468,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         const std::size_t i = std::size_t(v->scratch());
         return can_hold(i) && (worst == nv || travel[i] > travel[worst]) ? i : worst;
       };
-      // The vertices ever held back: only their stars hold cells whose points moved after the
+      // ever_held: only the stars of those vertices hold cells whose points moved after the
       // pass (which saw every cell at the new points), besides the cells the flips changed.
-      std::vector<std::size_t> ever_held;
       auto note_held = [&](std::size_t i) {
         at_old[i] = 1;
         ++n_held;
-        if (!was_held[i]) ever_held.push_back(i);
-        was_held[i] = 1;
+        ever_held[i] = 1;
       };
       auto hold = [&](std::size_t i) {
         note_held(i);
@@ -509,13 +507,14 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
             const Vertex_handle v = verts[i];
             const std::size_t first_cell = around.size();
             tds_.incident_cells(v, std::back_inserter(around));
-            for (std::size_t a = first_cell; a < around.size() && shift[i] != Offset(); ++a) {
-              const Cell_handle c = around[a];
-              for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
-              o[std::size_t(c->index(v))] -= shift[i];
-              flips_.will_change(c);
-              c->set_offsets(o);
-            }
+            if (shift[i] != Offset())
+              for (std::size_t a = first_cell; a < around.size(); ++a) {
+                const Cell_handle c = around[a];
+                for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
+                o[std::size_t(c->index(v))] -= shift[i];
+                flips_.will_change(c);
+                c->set_offsets(o);
+              }
             v->set_point(old_point[i]);
             shift[i] = Offset();
             push_star_facets(v, around, first_cell); // tested again by the flips
@@ -535,12 +534,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       auto try_position = [&](std::size_t i, const Point& p, const Offset& ds) {
         const Vertex_handle v = verts[i];
         const bool relift = ds != Offset();
-        for (std::size_t a = 0; a < star.size() && relift; ++a) {
-          const Cell_handle c = star[a];
-          for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
-          o[std::size_t(c->index(v))] += ds;
-          if (!internal::fits_normalized(o)) return false;
-        }
+        if (relift)
+          for (const Cell_handle& c : star) {
+            for (int j = 0; j < 4; ++j) o[std::size_t(j)] = c->offset(j);
+            o[std::size_t(c->index(v))] += ds;
+            if (!internal::fits_normalized(o)) return false;
+          }
         auto apply = [&](const Offset& d) {
           if (!relift) return;
           for (const Cell_handle& c : star) {
@@ -567,9 +566,10 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // after the flips. A few tries, then the caller falls back. The vertices held back here
       // advance in the rounds below like the others.
       const std::size_t flip_budget = 8 * nv + 64;
-      // Whether no cell around the vertices in `which` has a long edge.
-      auto no_long_edge_around = [&](const std::vector<std::size_t>& which) {
-        for (std::size_t i : which) {
+      // Whether no cell around the vertices ever held back has a long edge.
+      auto no_long_edge_around_held = [&]() {
+        for (std::size_t i = 0; i < nv; ++i) {
+          if (!ever_held[i]) continue;
           star.clear();
           tds_.incident_cells(verts[i], std::back_inserter(star));
           for (const Cell_handle& c : star)
@@ -737,7 +737,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         restore();
         undone = motion_statistics_.undone = true;
       } else if (!maybe_long && flips_.changed_cells() * 4 <= tds_.number_of_cells() &&
-                 no_long_edge_around(ever_held) &&
+                 no_long_edge_around_held() &&
                  flips_.commit_unless_any_changed(*this, [this](Cell_handle c) {
                    return covering_.long_edge_mask(*this, c) != 0;
                  })) {

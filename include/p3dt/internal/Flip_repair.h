@@ -22,10 +22,14 @@
 // offsets would not fit the cell word, or whose surrounding cells are not all distinct (possible
 // only in a projection that is not a simplicial complex), counts as unflippable.
 //
-// Undo without allocating: each cell is recorded (vertices, neighbours, offset word) in a
-// journal before a flip changes it, the cells a 3→2 flip drops are kept aside (marked dead by a
-// null vertex 0) instead of deleted, and the cells created are listed. undo() restores the
-// records and deletes the created cells; commit() deletes the dead ones.
+// Undo without allocating: each cell a flip rebuilds (new vertices, offsets and neighbours) is
+// recorded whole (vertices, neighbours, offset word) in a journal before its first change; a
+// cell around the flip that only gets a new neighbour gets a link record instead (the cell, the
+// slot, the old neighbour: a third of the size; most changed cells are of this kind). The cells
+// a 3→2 flip drops are kept aside (marked dead by a null vertex 0) instead of deleted, and the
+// cells created are listed. undo() restores the whole records, then the links, each newest
+// first; commit() deletes the dead cells. (A cell relinked before it was recorded whole holds
+// the new neighbour in its record; the link put back after the records mends it.)
 #ifndef P3DT_INTERNAL_FLIP_REPAIR_H
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
@@ -67,6 +71,7 @@ public:
     queue_.clear();
     stuck_.clear();
     journal_.clear();
+    links_.clear();
     created_.clear();
     dead_.clear();
     new_edges_.clear();
@@ -167,7 +172,8 @@ public:
     return false;
   }
 
-  /// How many cells were changed or created since start() (dropped ones included).
+  /// How many cells may have changed their vertices or offsets since start(), or were created
+  /// (dropped ones included; cells that only got new neighbours are not counted).
   std::size_t changed_cells() const { return journal_.size() + created_.size(); }
 
   /// Commits (as commit()) unless f holds for a live cell whose vertices or offsets may differ
@@ -197,6 +203,7 @@ public:
       }
       r->cell->set_offset_word(r->word);
     }
+    for (auto l = links_.rbegin(); l != links_.rend(); ++l) l->cell->set_neighbor(l->index, l->old);
     for (const Cell_handle& c : created_) tr.tds_.delete_cell(c);
     // The vertices' incident cells (a rare path: one pass over all cells).
     for (auto c = tr.tds_.cells_begin(); c != tr.tds_.cells_end(); ++c)
@@ -220,6 +227,10 @@ private:
     std::array<Vertex_handle, 4> vertex;
     std::array<Cell_handle, 4> neighbor;
     std::uint32_t word;
+  };
+  struct Link {
+    Cell_handle cell, old; // cell->neighbor(index) was old
+    int index;
   };
   struct New_edge {
     Vertex_handle u, w;
@@ -259,9 +270,16 @@ private:
     journal_.push_back(r);
     mark(c);
   }
+  // Gives c the neighbour x at slot j, with a link record unless c is recorded whole (or was
+  // created: created cells carry the recorded bit).
+  void relink(Cell_handle c, int j, Cell_handle x) {
+    if (!(c->offset_word() & recorded_bit)) links_.push_back({c, c->neighbor(j), j});
+    c->set_neighbor(j, x);
+  }
   // Room for one more flip in every buffer, so that recording it cannot throw.
   void make_room() {
-    reserve_room(journal_, 9); // at most nine cells change
+    reserve_room(journal_, 3); // at most three cells are rebuilt
+    reserve_room(links_, 6);   // and six around them relinked
     reserve_room(queue_, 6);
     reserve_room(created_, 1);
     reserve_room(new_edges_, 1);
@@ -354,10 +372,6 @@ private:
     }
     record(third);
     for (const Cell_handle& x : {c, n}) record(x);
-    for (std::size_t t = 0; t < 3; ++t) {
-      record(out_c[t]);
-      record(out_n[t]);
-    }
     const std::array<Cell_handle, 3> T = {c, n, third};
     for (std::size_t t = 0; t < 3; ++t) {
       const Cell_handle x = T[t];
@@ -368,8 +382,8 @@ private:
       x->set_neighbor(f[t], out_c[t]);
       for (std::size_t u = 0; u < 3; ++u)
         if (u != t) x->set_neighbor(f[u], T[u]);
-      out_c[t]->set_neighbor(mirror_c[t], x);
-      out_n[t]->set_neighbor(mirror_n[t], x);
+      relink(out_c[t], mirror_c[t], x);
+      relink(out_n[t], mirror_n[t], x);
     }
     v[std::size_t(i)]->set_cell(c);
     e->set_cell(c);
@@ -429,11 +443,6 @@ private:
     }
     make_room();
     for (const Cell_handle& x : {c, n, c3}) record(x);
-    for (std::size_t t = 0; t < 2; ++t) {
-      record(out_c[t]);
-      record(out_n[t]);
-      record(out_3[t]);
-    }
     const std::array<Cell_handle, 2> U = {c, n};
     for (std::size_t t = 0; t < 2; ++t) {
       const Cell_handle x = U[t];
@@ -444,9 +453,9 @@ private:
       x->set_neighbor(i, out_n[t]);
       x->set_neighbor(j0, out_3[t]);
       x->set_neighbor(g[1 - t], U[1 - t]);
-      out_c[t]->set_neighbor(mirror_c[t], x);
-      out_n[t]->set_neighbor(mirror_n[t], x);
-      out_3[t]->set_neighbor(mirror_3[t], x);
+      relink(out_c[t], mirror_c[t], x);
+      relink(out_n[t], mirror_n[t], x);
+      relink(out_3[t], mirror_3[t], x);
     }
     for (int j = 0; j < 4; ++j) c3->set_vertex(j, Vertex_handle()); // dead (vertex 0 tells)
     dead_.push_back(c3);
@@ -466,6 +475,7 @@ private:
 
   std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
   std::vector<Record> journal_;
+  std::vector<Link> links_;
   std::vector<Cell_handle> created_, dead_;
   std::vector<New_edge> new_edges_;
   Statistics stats_;

@@ -81,6 +81,9 @@ public:
     if (b.vertex == v) b = Bucket();
   }
 
+  /// Buckets per axis (0: no grid yet).
+  int per_axis() const { return per_axis_; }
+
   /// A vertex inserted near p, or a null handle.
   template <class Point>
   Vertex_handle near(const Point& p) const {

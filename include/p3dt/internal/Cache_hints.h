@@ -2,9 +2,8 @@
 // SPDX-License-Identifier: MIT
 //
 // Prefetch hints for the walks over cells. A walk, a conflict search or a pass over all cells
-// waits on the load of each neighbour it reaches (a cell is 72 bytes: two cache lines) and then
-// on the load of its new vertex; asking for them before they are needed overlaps those waits
-// with the predicates and with each other.
+// waits on the load of each neighbour it reaches (a cell is 72 bytes: two cache lines); asking
+// for the neighbours as soon as a cell is reached overlaps those waits with the predicates.
 #ifndef P3DT_INTERNAL_CACHE_HINTS_H
 #define P3DT_INTERNAL_CACHE_HINTS_H
 
@@ -19,22 +18,6 @@ inline void prefetch_neighbours(Cell_handle c) {
     const char* n = reinterpret_cast<const char*>(&*c->neighbor(i));
     __builtin_prefetch(n);
     __builtin_prefetch(n + sizeof(*c) - 1);
-  }
-#else
-  (void)c;
-#endif
-}
-
-/// Asks for the point of each neighbour's vertex opposite c: what testing the neighbours needs
-/// next (c's own vertices are in cache). The neighbours should have been asked for already
-/// (prefetch_neighbours when c was reached), so that these loads do not wait long; issuing the
-/// four together overlaps what would otherwise be four waits one after the other.
-template <class Cell_handle>
-inline void prefetch_neighbour_vertices(Cell_handle c) {
-#if defined(__GNUC__)
-  for (int i = 0; i < 4; ++i) {
-    const auto n = c->neighbor(i);
-    __builtin_prefetch(&n->vertex(n->index(c))->point());
   }
 #else
   (void)c;

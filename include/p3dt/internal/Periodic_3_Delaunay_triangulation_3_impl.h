@@ -582,7 +582,6 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::find_conflicts(Cell_handle c
     for (std::size_t n = 0; n < conflicts_.size() && ok; ++n) {
       const Cell_handle c = conflicts_[n];
       const Offset kq = conflict_lift_[n];
-      internal::prefetch_neighbour_vertices(c); // the points the tests below read first
       for (int i = 0; i < 4 && ok; ++i) {
         const Cell_handle nb = c->neighbor(i);
         if (nb->tds_data().is_in_conflict()) {

@@ -228,10 +228,7 @@ private:
     std::array<Cell_handle, 4> neighbor;
     std::uint32_t word;
   };
-  struct Link {
-    Cell_handle cell, old; // cell->neighbor(index) was old
-    int index;
-  };
+  using Link = typename Tds_journal<Vertex_handle, Cell_handle>::Relink; // as the stars' journal
   struct New_edge {
     Vertex_handle u, w;
   };
@@ -273,7 +270,7 @@ private:
   // Gives c the neighbour x at slot j, with a link record unless c is recorded whole (or was
   // created: created cells carry the recorded bit).
   void relink(Cell_handle c, int j, Cell_handle x) {
-    if (!(c->offset_word() & recorded_bit)) links_.push_back({c, c->neighbor(j), j});
+    if (!(c->offset_word() & recorded_bit)) links_.push_back({c, j, c->neighbor(j)});
     c->set_neighbor(j, x);
   }
   // Room for one more flip in every buffer, so that recording it cannot throw.

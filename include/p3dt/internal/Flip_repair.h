@@ -76,6 +76,7 @@ public:
     dead_.clear();
     new_edges_.clear();
     stats_ = Statistics();
+    made_long_edge_ = false;
   }
   const Statistics& statistics() const { return stats_; }
 
@@ -108,8 +109,8 @@ public:
   }
 
   /// Records c before its caller changes its offsets, so that undo() restores it too. (A
-  /// change of points is the caller's to undo, and to check: commit_unless_any_changed() does
-  /// not know of it.)
+  /// change of points is the caller's to undo, and to check: made_a_long_edge() does not know
+  /// of it.)
   void will_change(Cell_handle c) {
     reserve_room(journal_, 1);
     record(c);
@@ -172,27 +173,11 @@ public:
     return false;
   }
 
-  /// How many cells may have changed their vertices or offsets since start(), or were created
-  /// (dropped ones included; cells that only got new neighbours are not counted).
-  std::size_t changed_cells() const { return journal_.size() + created_.size(); }
-
-  /// Commits (as commit()) unless f holds for a live cell whose vertices or offsets may differ
-  /// from what they were at start(): a created cell, or a recorded cell that is no longer the
-  /// simplex of its record. (Cells whose points moved are the caller's to ask.) Returns whether
-  /// it committed; if not, the flips stand uncommitted (some cells unmarked already, which
-  /// commit() and undo() allow).
-  template <class F>
-  bool commit_unless_any_changed(Tr& tr, F f) {
-    for (const Record& r : journal_)
-      if (!is_dead(r.cell)) {
-        unmark(r.cell); // while the cell is in the cache
-        if (!same_simplex(r) && f(r.cell)) return false;
-      }
-    for (const Cell_handle& c : created_)
-      if (!is_dead(c) && f(c)) return false;
-    commit_created_and_dead(tr); // the journal's cells are unmarked already
-    return true;
-  }
+  /// Whether an edge created since start() is long (the paper's threshold, at the points its
+  /// vertices had when it was created). A 3→2 flip creates no edge and every edge of a 2→3
+  /// flip's cells but the new one was an edge before, so with no long edge among the edges
+  /// there were at start() and no vertex moved since, this false means none now.
+  bool made_a_long_edge() const { return made_long_edge_; }
 
   /// Puts every recorded cell back and deletes the cells the flips created. No allocation.
   void undo(Tr& tr) noexcept {
@@ -246,13 +231,6 @@ private:
       if (!is_dead(c)) unmark(c);
     for (const Cell_handle& c : dead_) tr.tds_.delete_cell(c);
     start();
-  }
-
-  // Whether r's cell has the vertices and offsets of its record.
-  static bool same_simplex(const Record& r) {
-    for (int j = 0; j < 4; ++j)
-      if (r.cell->vertex(j) != r.vertex[std::size_t(j)]) return false;
-    return ((r.cell->offset_word() ^ r.word) & cell_offsets_field()) == 0;
   }
 
   void record(Cell_handle c) {
@@ -357,6 +335,8 @@ private:
       mirror_n[t] = out_n[t]->index(n);
     }
     // Everything that may throw, then the changes.
+    made_long_edge_ = made_long_edge_ || tr.geom_traits().lifted_predicates().is_long_edge(
+                                             v[std::size_t(i)]->point(), k[std::size_t(i)], e->point(), ke);
     make_room();
     Cell_handle third;
     if (!dead_.empty()) {
@@ -476,6 +456,7 @@ private:
   std::vector<Cell_handle> created_, dead_;
   std::vector<New_edge> new_edges_;
   Statistics stats_;
+  bool made_long_edge_ = false;
 };
 
 } // namespace internal

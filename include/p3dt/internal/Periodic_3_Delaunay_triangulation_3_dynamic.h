@@ -349,8 +349,11 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_one_by_one(std::vector<
 //  1. check every new point (wrapped into the domain); choose for each vertex the lift of its
 //     new position nearest to the old one (the motion in the universal cover);
 //  2. move every point in place: new coordinates, cell offsets shifted by the lift changes;
-//  3. move back the vertices of the cells that are no longer positively oriented, until all
-//     are (with every vertex back the old triangulation is restored, so this ends). The stored
+//  3. move back the vertices of the cells that are no longer positively oriented: for each
+//     such cell, the first of its movers whose star stays positively oriented at its old point
+//     goes back alone; where none can, the farthest goes back and, in cascade, a vertex of each
+//     cell that this turns, until all are positively oriented (with every vertex back the old
+//     triangulation is restored, so this ends). The stored
 //     cells, moved continuously in the universal cover, still map onto the torus with degree 1,
 //     and positively oriented cells of a degree-1 map tile it: a triangulation of the torus
 //     with the old combinatorics;
@@ -358,7 +361,8 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_one_by_one(std::vector<
 //     left, the triangulation is the perturbed Delaunay triangulation of the current points. A
 //     new edge may double an old one (a 2-cycle): then everything is undone and every vertex
 //     moves one by one;
-//  5. move the vertices moved back at 3 with move_point(), one by one.
+//  5. the vertices moved back at 3 advance towards their new points in rounds, each followed by
+//     its flips; those that do not arrive go through move_point(), one by one.
 // When the flips get stuck, or there are more bad facets than vertices (a rebuild is cheaper
 // then), rebuild_keeping_vertices() takes over. An exception in 2-4 (memory, an exact
 // predicate) puts every cell and point back before it propagates; each move of 5 is a
@@ -369,18 +373,23 @@ template <class InputIterator>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::size_type
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, InputIterator last) {
   motion_statistics_ = Motion_statistics();
-  std::vector<std::pair<Vertex_handle, Point>> moves;
-  for (; first != last; ++first)
-    moves.emplace_back(original(Vertex_handle(first->first)), canonicalize_point(first->second));
-  for (const auto& m : moves) motion_statistics_.moved += !(m.first->point() == m.second);
-  if (motion_statistics_.moved == 0) return 0;
+  std::vector<std::pair<Vertex_handle, Point>> moves; // for move_one_by_one()
   auto one_by_one = [&]() {
     motion_statistics_.one_by_one = motion_statistics_.moved;
     move_one_by_one(moves);
     if (number_of_vertices() != 0 && !is_1_cover()) covering_.try_convert_to_1_sheet(*this);
     return motion_statistics_.moved;
   };
-  if (!is_1_cover()) return one_by_one();
+  if (!is_1_cover()) {
+    for (; first != last; ++first)
+      moves.emplace_back(original(Vertex_handle(first->first)), canonicalize_point(first->second));
+    std::vector<const Vertex*> distinct;
+    for (const auto& m : moves)
+      if (!(m.first->point() == m.second)) distinct.push_back(&*m.first);
+    std::sort(distinct.begin(), distinct.end());
+    motion_statistics_.moved = size_type(std::unique(distinct.begin(), distinct.end()) - distinct.begin());
+    return motion_statistics_.moved == 0 ? 0 : one_by_one();
+  }
 
   // Number the vertices (scratch); per vertex the old point, the new one and the lift change.
   std::vector<Vertex_handle> verts;
@@ -410,19 +419,33 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
     flips_.undo(*this);
     for (std::size_t i = 0; i < nv; ++i) verts[i]->set_point(old_point[i]);
   };
+  // The new points, in one pass over the input (a vertex listed twice goes to its last target).
+  try {
+    for (; first != last; ++first)
+      new_point[std::size_t(original(Vertex_handle(first->first))->scratch())] = canonicalize_point(first->second);
+  } catch (...) { // a point that is not finite: nothing changed
+    unnumber();
+    throw;
+  }
+  std::array<double, 3> period;
+  for (int a = 0; a < 3; ++a) period[std::size_t(a)] = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
+  for (std::size_t i = 0; i < nv; ++i) {
+    moved[i] = !(new_point[i] == old_point[i]);
+    motion_statistics_.moved += moved[i];
+    if (!moved[i]) continue;
+    // The lift change: a period back where the coordinate jumped by more than half a period
+    // (a heuristic only; the orientations decide).
+    for (int a = 0; a < 3; ++a) {
+      const double d = CGAL::to_double(old_point[i][a] - new_point[i][a]), half = 0.5 * period[std::size_t(a)];
+      shift[i][a] = target_shift[i][a] = d >= half ? 1 : (d <= -half ? -1 : 0);
+    }
+  }
+  if (motion_statistics_.moved == 0) {
+    unnumber();
+    return 0;
+  }
   bool in_place = false, undone = false, packable = true;
   try {
-    for (const auto& m : moves) {
-      const std::size_t i = std::size_t(m.first->scratch());
-      new_point[i] = m.second;
-      moved[i] = !(m.second == old_point[i]);
-      Offset s;
-      for (int a = 0; a < 3; ++a) {
-        const double c = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
-        s[a] = int(std::lround(CGAL::to_double(old_point[i][a] - m.second[a]) / c)); // a heuristic only
-      }
-      shift[i] = target_shift[i] = moved[i] ? s : Offset();
-    }
     // Only the cells around vertices that cross a face change offsets.
     for (std::size_t i = 0; i < nv; ++i)
       if (shift[i] != Offset()) tds_.incident_cells(verts[i], std::back_inserter(shifted_cells));
@@ -457,7 +480,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         if (moved[i])
           for (int a = 0; a < 3; ++a) {
             const double d = CGAL::to_double(new_point[i][a] - old_point[i][a]) +
-                             double(target_shift[i][a]) * CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
+                             double(target_shift[i][a]) * period[std::size_t(a)];
             travel[i] += d * d;
           }
       // The cells that blamed no vertex because all their movers were back or queued: after
@@ -577,18 +600,18 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         }
         return true;
       };
-      // Holds back a vertex of the stuck facet f of c alone if one can be; else returns the
-      // farthest mover to hold back with a cascade (nv: one was held; nv + 1: no mover).
-      auto unstick = [&](Cell_handle c, int f) -> std::size_t {
+      // Holds back alone, at its old point, the first of the vertices given (those of a turned
+      // cell, or of a stuck facet and its neighbour's opposite vertex) that can be held back
+      // with its star staying positively oriented, farthest movers first: no cascade then.
+      // Returns nv if one was held; else the farthest mover among them, to hold back with a
+      // cascade (nv + 1: no mover).
+      auto hold_alone = [&](const std::array<Vertex_handle, 5>& among, std::size_t count) -> std::size_t {
         std::array<std::size_t, 5> cand{};
         std::size_t k = 0;
-        auto consider = [&](Vertex_handle v) {
-          const std::size_t i = std::size_t(v->scratch());
+        for (std::size_t a = 0; a < count; ++a) {
+          const std::size_t i = std::size_t(among[a]->scratch());
           if (can_hold(i) && std::find(cand.begin(), cand.begin() + k, i) == cand.begin() + k) cand[k++] = i;
-        };
-        const Cell_handle n = c->neighbor(f);
-        consider(n->vertex(n->index(c)));
-        for (int j = 0; j < 4; ++j) consider(c->vertex(j));
+        }
         for (std::size_t a = 1; a < k; ++a) // farthest first (insertion sort of at most five)
           for (std::size_t b = a; b > 0 && travel[cand[b]] > travel[cand[b - 1]]; --b) std::swap(cand[b], cand[b - 1]);
         for (std::size_t a = 0; a < k; ++a) {
@@ -602,6 +625,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           return nv;
         }
         return k == 0 ? nv + 1 : cand[0];
+      };
+      // The same for the stuck facet f of c.
+      auto unstick = [&](Cell_handle c, int f) -> std::size_t {
+        const Cell_handle n = c->neighbor(f);
+        return hold_alone({n->vertex(n->index(c)), c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)}, 5);
       };
       auto repair = [&]() {
         bool done = flips_.run(*this, flip_budget);
@@ -631,21 +659,23 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // cheaper (doc/dynamic.md has the measurements behind these thresholds; the cascade of
       // held-back vertices roughly doubles the turned cells, and settle() stops at 1/16).
       // The pass also looks for long edges: with none before the motion (every cell's mask
-      // zero) and none in the cells it sees, only the cells changed after it can have one, and
-      // the recount of all cells at the end is not needed (unless those are a quarter of all:
-      // then the recount, in the cells' order, costs no more than their scattered tests).
+      // zero) and none in the cells it sees, a long edge at the end is one that a flip created
+      // (Flip_repair tests each new edge) or one at a vertex that moved after the pass (the
+      // stars of the vertices ever held back are tested at the end); if neither has one, no
+      // recount of all cells is needed.
       bool maybe_long = covering_.long_edge_incidences() != 0;
       constexpr bool use_filter = std::is_same<FT, double>::value;
       const auto& pred = gt_.lifted_predicates();
       internal::Flat_cell_filter filter(pred.edge_lengths());
       std::size_t bad = 0, seen = 0;
+      std::vector<Cell_handle> turned; // cells no longer positively oriented
       const std::size_t n_cells = tds_.number_of_cells();
       const auto end = tds_.cells_end();
       auto ahead = tds_.cells_begin();
       for (int k = 0; k < 8 && ahead != end; ++k, ++ahead) internal::prefetch_neighbours(ahead);
       for (auto c = tds_.cells_begin(); c != end; ++c, ++seen) {
         if ((seen & 1023u) == 1023u && seen * 32 >= n_cells &&
-            (bad * n_cells > 4 * nv * seen || back.size() * 32 * n_cells > nv * seen)) {
+            (bad * n_cells > 4 * nv * seen || turned.size() * 32 * n_cells > nv * seen)) {
           hopeless = true;
           break;
         }
@@ -662,11 +692,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           else
             filter.set(p, std::array<Offset, 4>{get_offset(c, 0), get_offset(c, 1), get_offset(c, 2), get_offset(c, 3)});
           const int s = filter.orientation();
-          if (s < 0 || (s == 0 && !is_positively_oriented(c))) blame(c);
+          if (s < 0 || (s == 0 && !is_positively_oriented(c))) turned.push_back(c);
           if (!maybe_long && !pred.surely_no_long_edge_within(filter.squared_reach()))
             maybe_long = covering_.long_edge_mask(*this, c) != 0;
         } else {
-          if (!is_positively_oriented(c)) blame(c);
+          if (!is_positively_oriented(c)) turned.push_back(c);
           if (!maybe_long) maybe_long = covering_.long_edge_mask(*this, c) != 0;
         }
         for (int i = 0; i < 4; ++i) {
@@ -687,6 +717,16 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           }
         }
       }
+      // Each cell turned over gets a vertex back: alone if one can be, else with a cascade.
+      for (const Cell_handle& c : turned) {
+        if (hopeless || is_positively_oriented(c)) continue; // set right by an earlier one
+        hopeless = n_held * 16 > nv;
+        const std::size_t i = hold_alone({c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3), Vertex_handle()}, 4);
+        if (i < nv)
+          hold(i);
+        else if (i == nv + 1)
+          unblamed.push_back(c);
+      }
       settle();
       motion_statistics_.bad_facets = size_type(bad);
       bool flipped = !hopeless && bad <= 4 * nv && n_held * 16 <= nv && repair();
@@ -695,7 +735,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // The vertices held back then advance one at a time, in rounds: each moves as far
       // towards its new point as its star allows (the whole way, or 1/2, 1/4, ... of what is
       // left while it does not cross a face), then the flips make the triangulation Delaunay
-      // again and the next round starts from there. A vertex whose star stays positively
+      // again (at once, while its star is in the cache). A vertex whose star stays positively
       // oriented cannot land on another vertex (the cells would overlap). Those not arrived
       // after the rounds are moved one by one.
       for (int round = 0; flipped && held != 0 && round < 16; ++round) {
@@ -721,9 +761,9 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           if (!advanced) continue;
           progress = true;
           push_star_facets(verts[i], star, 0);
+          if (!(flipped = repair())) break; // its flips while its star is in the cache
         }
         if (!progress) break;
-        flipped = repair();
         held = std::size_t(std::count(at_old.begin(), at_old.end(), char(1)));
       }
       motion_statistics_.flips_23 = size_type(flips_.statistics().flips_23);
@@ -736,12 +776,9 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         }
         restore();
         undone = motion_statistics_.undone = true;
-      } else if (!maybe_long && flips_.changed_cells() * 4 <= tds_.number_of_cells() &&
-                 no_long_edge_around_held() &&
-                 flips_.commit_unless_any_changed(*this, [this](Cell_handle c) {
-                   return covering_.long_edge_mask(*this, c) != 0;
-                 })) {
+      } else if (!maybe_long && !flips_.made_a_long_edge() && no_long_edge_around_held()) {
         // No long edge anywhere, so no 2-cycle (below); every mask stays zero.
+        flips_.commit(*this);
         covering_.adopt_no_long_edges();
       } else {
         // The geometry changed: long edges counted again (checked mode from now on), computed
@@ -771,7 +808,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
     throw;
   }
   unnumber();
-  if (!packable || undone) return one_by_one();
+  if (!packable || undone) {
+    for (std::size_t i = 0; i < nv; ++i)
+      if (moved[i]) moves.emplace_back(verts[i], new_point[i]);
+    return one_by_one();
+  }
   grid_.renote(tds_.vertices_begin(), tds_.vertices_end());
   forget_hints();
 

@@ -427,4 +427,33 @@ TEST(Move, BulkTranslatedLatticeAndPartialUpdate) {
   EXPECT_TRUE(valid(t));
 }
 
+// The range names vertices by handle: one of another triangulation is an error (nothing
+// changes), and a vertex named twice goes to its last target and is counted once.
+TEST(Move, BulkRejectsForeignHandlesAndTakesTheLastTarget) {
+  const std::vector<Point_3> pts = random_dyadic_points(400, unit_cube, 120);
+  Ti t(unit_cube.iso());
+  for (std::size_t i = 0; i < pts.size(); ++i) t.insert(pts[i])->info() = int(i);
+  ASSERT_TRUE(t.is_1_cover());
+  std::vector<Ti::Vertex_handle> h(pts.size());
+  for (Ti::Vertex_handle v : t.unique_vertex_handles()) h[std::size_t(v->info())] = v;
+  Ti other(unit_cube.iso());
+  const Ti::Vertex_handle stranger = other.insert(Point_3(0.3125, 0.3125, 0.3125));
+  std::vector<std::pair<Ti::Vertex_handle, Point_3>> moves = {{h[0], Point_3(0.5, 0.5, 0.5)},
+                                                                {stranger, Point_3(0.25, 0.25, 0)}};
+  EXPECT_THROW(t.move_points(moves.begin(), moves.end()), std::invalid_argument);
+  EXPECT_EQ(points_by_info(t, pts.size()), pts);
+  EXPECT_TRUE(valid(t));
+  std::mt19937 rng(121);
+  std::vector<Point_3> now = pts;
+  const Point_3 first = jitter(pts[7], 1.0 / 64, rng), last = jitter(pts[7], 1.0 / 64, rng);
+  moves.assign({{h[7], first}, {h[9], jitter(pts[9], 1.0 / 64, rng)}, {h[7], last}});
+  now[7] = wrapped(last, unit_cube);
+  now[9] = wrapped(moves[1].second, unit_cube);
+  t.move_points(moves.begin(), moves.end());
+  EXPECT_EQ(t.motion_statistics().moved, 2u);
+  ASSERT_TRUE(valid(t));
+  EXPECT_EQ(points_by_info(t, pts.size()), now);
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, Point_ids<>(now)), oracle_of(now, unit_cube)));
+}
+
 } // namespace

@@ -409,17 +409,19 @@ public:
   Vertex_handle move_point(Vertex_handle v, const Point& p);
 
   /// Bulk update for a time step: moves each vertex of a range of std::pair<Vertex_handle,
-  /// Point> to its point (wrapped as in move_point), reusing what is still valid. All points
-  /// are checked first (std::invalid_argument, nothing changed). In 1 sheet, all points are
-  /// moved in place; the vertices of cells that turned over are moved back until every cell
-  /// is positively oriented; the facets that are no longer locally Delaunay are flipped
-  /// (Lawson's flips with the exact predicates); the vertices moved back then go one by one
-  /// through move_point(). When the flips get stuck or would be too many, the triangulation of
-  /// the new points is rebuilt instead, still keeping the vertex objects. In the covering
-  /// every vertex goes through move_point(). Vertex handles and their info survive; cell
-  /// handles may not. Two new points that coincide merge as in move_point (the later one is
-  /// removed). Returns the number of vertices that were not updated by the flips (moved one by
-  /// one, or all moved vertices after a rebuild); motion_statistics() tells more.
+  /// Point> to its point (wrapped as in move_point; a vertex named twice goes to its last
+  /// target), reusing what is still valid. All points are checked first (std::invalid_argument,
+  /// nothing changed; in 1 sheet also for a handle that is not a vertex of this triangulation).
+  /// In 1 sheet, all points are moved in place; the vertices of cells that turned over are
+  /// moved back until every cell is positively oriented; the facets that are no longer locally
+  /// Delaunay are flipped (Lawson's flips with the exact predicates); the vertices moved back
+  /// then advance in rounds of flips, and those left go one by one through move_point(). When
+  /// the flips get stuck or would be too many, the triangulation of the new points is rebuilt
+  /// instead, still keeping the vertex objects. In the covering every vertex goes through
+  /// move_point(). Vertex handles and their info survive; cell handles may not. Two new points
+  /// that coincide merge as in move_point (the later one is removed). Returns the number of
+  /// vertices that were not updated by the flips (moved one by one, or all moved vertices
+  /// after a rebuild); motion_statistics() tells more.
   template <class InputIterator>
   size_type move_points(InputIterator first, InputIterator last);
 

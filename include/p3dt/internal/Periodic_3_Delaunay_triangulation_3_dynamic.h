@@ -421,9 +421,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
   };
   // The new points, in one pass over the input (a vertex listed twice goes to its last target).
   try {
-    for (; first != last; ++first)
-      new_point[std::size_t(original(Vertex_handle(first->first))->scratch())] = canonicalize_point(first->second);
-  } catch (...) { // a point that is not finite: nothing changed
+    for (; first != last; ++first) {
+      const std::int32_t i = original(Vertex_handle(first->first))->scratch();
+      if (i < 0) throw std::invalid_argument("p3dt: move_points: a handle that is not a vertex of this triangulation");
+      new_point[std::size_t(i)] = canonicalize_point(first->second);
+    }
+  } catch (...) { // a point that is not finite, a foreign handle: nothing changed
     unnumber();
     throw;
   }

@@ -253,6 +253,38 @@ TEST(Move, BulkUpdateThatCreatesLongEdgesCountsThem) {
   EXPECT_GT(created, 0) << "no update by flips created a long edge: the test does not test it";
 }
 
+// Updates where the pass sees no long edge and a 2→3 flip creates one: only the flips' own
+// test of each new edge tells the update to count them (found by searching seeds with that
+// test disabled, which makes is_valid() fail on each of these; the masks it recounts differ).
+TEST(Move, BulkUpdateWhoseFlipsCreateALongEdge) {
+  struct Case {
+    std::size_t n;
+    double displacement;
+    std::uint32_t seed;
+  };
+  for (const Case& k : {Case{200, 1.0 / 128, 101}, Case{300, 1.0 / 512, 20}, Case{300, 1.0 / 128, 57}}) {
+    SCOPED_TRACE("n " + std::to_string(k.n) + ", seed " + std::to_string(k.seed));
+    const std::vector<Point_3> pts = random_dyadic_points(k.n, unit_cube, k.seed);
+    T t(pts.begin(), pts.end());
+    ASSERT_TRUE(t.is_1_cover());
+    ASSERT_EQ(t.number_of_too_long_edge_incidences(), 0u);
+    std::mt19937 rng(k.seed);
+    std::vector<std::pair<T::Vertex_handle, Point_3>> moves;
+    std::vector<Point_3> now;
+    for (T::Vertex_handle v : t.unique_vertex_handles()) {
+      moves.emplace_back(v, jitter(v->point(), k.displacement, rng));
+      now.push_back(wrapped(moves.back().second, unit_cube));
+    }
+    t.move_points(moves.begin(), moves.end());
+    const T::Motion_statistics& ms = t.motion_statistics();
+    EXPECT_FALSE(ms.rebuilt || ms.undone);
+    EXPECT_GT(ms.flips_23, 0u);
+    EXPECT_NE(t.number_of_too_long_edge_incidences(), 0u);
+    ASSERT_TRUE(valid(t));
+    EXPECT_TRUE(same_as_oracle(canonical_form(t, now), oracle_of(now, unit_cube)));
+  }
+}
+
 // A cubic lattice moved by tiny dyadic steps: every facet starts cospherical and many
 // flips meet coplanar configurations (4-4 flips, which are not done): the perturbation
 // decides, stuck flips fall back, and the result is still the oracle's.

@@ -247,31 +247,28 @@ template <class Gt, class Tds_>
 bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::rebuild_keeping_vertices(
     const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point) {
   Self fresh(gt_);
-  fresh.insert(new_point.begin(), new_point.end());
+  std::vector<Vertex_handle> made(new_point.size()); // the fresh vertex of each new point
+  {
+    std::vector<std::pair<Point, internal::Vertex_slot<Vertex_handle>>> slots;
+    slots.reserve(new_point.size());
+    for (std::size_t i = 0; i < new_point.size(); ++i)
+      slots.emplace_back(new_point[i], internal::Vertex_slot<Vertex_handle>{&made, i});
+    fresh.insert(slots.begin(), slots.end());
+  }
   if (!fresh.is_1_cover() || fresh.number_of_vertices() == 0) return false;
-  // Match fresh vertices to old ones by their point.
-  std::vector<std::size_t> order(verts.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return new_point[a] < new_point[b]; });
-  std::vector<Vertex_handle> fv;
+  // Each fresh vertex stands for the first old vertex sent to its point (scratch: its number);
+  // the others sent there merge.
+  std::vector<Vertex_handle> fv, merged;
   for (auto v = fresh.tds_.vertices_begin(); v != fresh.tds_.vertices_end(); ++v) fv.push_back(v);
-  std::sort(fv.begin(), fv.end(), [](const Vertex_handle& a, const Vertex_handle& b) { return a->point() < b->point(); });
-  std::vector<Vertex_handle> merged;
-  std::size_t k = 0;
-  for (std::size_t r = 0; r < order.size(); ++r) {
-    const std::size_t i = order[r];
-    const Vertex_handle v = verts[i];
-    if (r > 0 && new_point[i] == new_point[order[r - 1]]) {
-      merged.push_back(v);
+  for (std::size_t i = 0; i < verts.size(); ++i) {
+    const Vertex_handle w = made[i];
+    if (w == Vertex_handle()) throw std::logic_error("p3dt: internal error: a rebuilt vertex was not found");
+    if (w->scratch() >= 0) {
+      merged.push_back(verts[i]);
       continue;
     }
-    while (k < fv.size() && fv[k]->point() < new_point[i]) ++k; // cannot happen; kept for safety
-    if (k == fv.size() || !(fv[k]->point() == new_point[i]))
-      throw std::logic_error("p3dt: internal error: a rebuilt vertex was not found");
-    fv[k]->scratch() = std::int32_t(i);
-    v->set_point(new_point[i]);
-    ++k;
+    w->scratch() = std::int32_t(i);
+    verts[i]->set_point(new_point[i]);
   }
   tds_.cells().swap(fresh.tds_.cells());
   for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c)

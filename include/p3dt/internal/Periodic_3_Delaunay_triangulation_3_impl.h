@@ -18,6 +18,21 @@ template <class T, class Point>
 struct Is_point_info_pair : std::false_type {};
 template <class Point, class Info>
 struct Is_point_info_pair<std::pair<Point, Info>, Point> : std::true_type {};
+// The info of a (point, info) range goes to the vertex's info(); a Vertex_slot goes to a table
+// of vertex handles instead (so the bulk update's rebuild learns which point made which vertex).
+template <class Vertex_handle>
+struct Vertex_slot {
+  std::vector<Vertex_handle>* table;
+  std::size_t index;
+};
+template <class Vertex_handle, class Info>
+void assign_info(Vertex_handle v, const Info& x) {
+  v->info() = x;
+}
+template <class Vertex_handle>
+void assign_info(Vertex_handle v, const Vertex_slot<Vertex_handle>& x) {
+  (*x.table)[x.index] = v;
+}
 } // namespace internal
 
 // ---- Input --------------------------------------------------------------------------------
@@ -154,7 +169,7 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
         const auto d = std::find(dummies.begin(), dummies.end(), v);
         if (d != dummies.end()) dummies.erase(d);
       }
-      if constexpr (with_info) v->info() = sorted_infos[n];
+      if constexpr (with_info) internal::assign_info(v, sorted_infos[n]);
       hint = v->cell();
       if (on_scaffold && n + 1 == scaffold_until) {
         hint = Cell_handle();

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <initializer_list>
 #include <iterator>
 #include <map>
 #include <set>
@@ -427,8 +428,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
     unnumber();
     throw;
   }
-  std::array<double, 3> period;
-  for (int a = 0; a < 3; ++a) period[std::size_t(a)] = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
+  const std::array<FT, 3>& period = gt_.lifted_predicates().edge_lengths(); // the periods
   for (std::size_t i = 0; i < nv; ++i) {
     moved[i] = !(new_point[i] == old_point[i]);
     motion_statistics_.moved += moved[i];
@@ -436,7 +436,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
     // The lift change: a period back where the coordinate jumped by more than half a period
     // (a heuristic only; the orientations decide).
     for (int a = 0; a < 3; ++a) {
-      const double d = CGAL::to_double(old_point[i][a] - new_point[i][a]), half = 0.5 * period[std::size_t(a)];
+      const double d = CGAL::to_double(old_point[i][a] - new_point[i][a]);
+      const double half = 0.5 * CGAL::to_double(period[std::size_t(a)]);
       shift[i][a] = target_shift[i][a] = d >= half ? 1 : (d <= -half ? -1 : 0);
     }
   }
@@ -480,7 +481,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         if (moved[i])
           for (int a = 0; a < 3; ++a) {
             const double d = CGAL::to_double(new_point[i][a] - old_point[i][a]) +
-                             double(target_shift[i][a]) * period[std::size_t(a)];
+                             double(target_shift[i][a]) * CGAL::to_double(period[std::size_t(a)]);
             travel[i] += d * d;
           }
       // The cells that blamed no vertex because all their movers were back or queued: after
@@ -605,11 +606,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // with its star staying positively oriented, farthest movers first: no cascade then.
       // Returns nv if one was held; else the farthest mover among them, to hold back with a
       // cascade (nv + 1: no mover).
-      auto hold_alone = [&](const std::array<Vertex_handle, 5>& among, std::size_t count) -> std::size_t {
+      auto hold_alone = [&](std::initializer_list<Vertex_handle> among) -> std::size_t {
         std::array<std::size_t, 5> cand{};
         std::size_t k = 0;
-        for (std::size_t a = 0; a < count; ++a) {
-          const std::size_t i = std::size_t(among[a]->scratch());
+        for (const Vertex_handle& v : among) {
+          const std::size_t i = std::size_t(v->scratch());
           if (can_hold(i) && std::find(cand.begin(), cand.begin() + k, i) == cand.begin() + k) cand[k++] = i;
         }
         for (std::size_t a = 1; a < k; ++a) // farthest first (insertion sort of at most five)
@@ -629,7 +630,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // The same for the stuck facet f of c.
       auto unstick = [&](Cell_handle c, int f) -> std::size_t {
         const Cell_handle n = c->neighbor(f);
-        return hold_alone({n->vertex(n->index(c)), c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)}, 5);
+        return hold_alone({n->vertex(n->index(c)), c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)});
       };
       auto repair = [&]() {
         bool done = flips_.run(*this, flip_budget);
@@ -717,15 +718,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           }
         }
       }
-      // Each cell turned over gets a vertex back: alone if one can be, else with a cascade.
+      // Each cell turned over gets a vertex back: alone if one can be, else it blames one (the
+      // same farthest mover) and the cascade follows.
       for (const Cell_handle& c : turned) {
         if (hopeless || is_positively_oriented(c)) continue; // set right by an earlier one
         hopeless = n_held * 16 > nv;
-        const std::size_t i = hold_alone({c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3), Vertex_handle()}, 4);
-        if (i < nv)
-          hold(i);
-        else if (i == nv + 1)
-          unblamed.push_back(c);
+        if (hold_alone({c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)}) != nv) blame(c);
       }
       settle();
       motion_statistics_.bad_facets = size_type(bad);

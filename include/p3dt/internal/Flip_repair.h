@@ -23,13 +23,11 @@
 // only in a projection that is not a simplicial complex), counts as unflippable.
 //
 // Undo without allocating: each cell a flip rebuilds (new vertices, offsets and neighbours) is
-// recorded whole (vertices, neighbours, offset word) in a journal before its first change; a
-// cell around the flip that only gets a new neighbour gets a link record instead (the cell, the
-// slot, the old neighbour: a third of the size; most changed cells are of this kind). The cells
-// a 3→2 flip drops are kept aside (marked dead by a null vertex 0) instead of deleted, and the
-// cells created are listed. undo() restores the whole records, then the links, each newest
-// first; commit() deletes the dead cells. (A cell relinked before it was recorded whole holds
-// the new neighbour in its record; the link put back after the records mends it.)
+// recorded whole (vertices, neighbours, offset word) in a journal before its first change. A
+// cell around the flip that only gets a new neighbour is not recorded: its old neighbour was
+// rebuilt, so that neighbour's record names it, and undo() mends the link from that side (see
+// mend_links()). The cells a 3→2 flip drops are kept aside (marked dead by a null vertex 0)
+// instead of deleted, and the cells created are listed. commit() deletes the dead cells.
 #ifndef P3DT_INTERNAL_FLIP_REPAIR_H
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
@@ -71,7 +69,6 @@ public:
     queue_.clear();
     stuck_.clear();
     journal_.clear();
-    links_.clear();
     created_.clear();
     dead_.clear();
     new_edges_.clear();
@@ -181,14 +178,14 @@ public:
 
   /// Puts every recorded cell back and deletes the cells the flips created. No allocation.
   void undo(Tr& tr) noexcept {
-    for (auto r = journal_.rbegin(); r != journal_.rend(); ++r) {
+    for (const Record& r : journal_) {
       for (int j = 0; j < 4; ++j) {
-        r->cell->set_vertex(j, r->vertex[std::size_t(j)]);
-        r->cell->set_neighbor(j, r->neighbor[std::size_t(j)]);
+        r.cell->set_vertex(j, r.vertex[std::size_t(j)]);
+        r.cell->set_neighbor(j, r.neighbor[std::size_t(j)]);
       }
-      r->cell->set_offset_word(r->word);
+      r.cell->set_offset_word(r.word);
     }
-    for (auto l = links_.rbegin(); l != links_.rend(); ++l) l->cell->set_neighbor(l->index, l->old);
+    mend_links();
     for (const Cell_handle& c : created_) tr.tds_.delete_cell(c);
     // The vertices' incident cells (a rare path: one pass over all cells).
     for (auto c = tr.tds_.cells_begin(); c != tr.tds_.cells_end(); ++c)
@@ -213,7 +210,6 @@ private:
     std::array<Cell_handle, 4> neighbor;
     std::uint32_t word;
   };
-  using Link = typename Tds_journal<Vertex_handle, Cell_handle>::Relink; // as the stars' journal
   struct New_edge {
     Vertex_handle u, w;
   };
@@ -245,16 +241,36 @@ private:
     journal_.push_back(r);
     mark(c);
   }
-  // Gives c the neighbour x at slot j, with a link record unless c is recorded whole (or was
-  // created: created cells carry the recorded bit).
-  void relink(Cell_handle c, int j, Cell_handle x) {
-    if (!(c->offset_word() & recorded_bit)) links_.push_back({c, j, c->neighbor(j)});
-    c->set_neighbor(j, x);
+  // The links of the cells as they were at start(), once every record is put back. An old link
+  // (y, k) <-> (z, m) that changed was first changed by a flip that rebuilt y or z, recorded
+  // just before with the other as its neighbour: so the record of one side holds the link. The
+  // record of the other side may hold a cell that a flip linked there before it was recorded:
+  // a created cell (still carrying the recorded bit, which the old words lack) or an old cell
+  // that holds the facet's three vertices only if it is the old neighbour itself, since the
+  // old triangulation is a simplicial complex (a triple of vertices spans at most one facet).
+  // So each recorded cell sets the link back on the side of each neighbour that is such a
+  // cell; the other neighbours' records set theirs.
+  void mend_links() noexcept {
+    for (const Record& r : journal_) {
+      const Cell_handle y = r.cell;
+      for (int k = 0; k < 4; ++k) {
+        const Cell_handle z = y->neighbor(k);
+        if (z->offset_word() & recorded_bit) continue; // created: deleted next
+        int m = -1, shared = 0;
+        for (int j = 0; j < 4; ++j) {
+          const Vertex_handle w = z->vertex(j);
+          if (w != y->vertex(k) && y->has_vertex(w))
+            ++shared;
+          else
+            m = j;
+        }
+        if (shared == 3) z->set_neighbor(m, y);
+      }
+    }
   }
   // Room for one more flip in every buffer, so that recording it cannot throw.
   void make_room() {
     reserve_room(journal_, 3); // at most three cells are rebuilt
-    reserve_room(links_, 6);   // and six around them relinked
     reserve_room(queue_, 6);
     reserve_room(created_, 1);
     reserve_room(new_edges_, 1);
@@ -359,8 +375,8 @@ private:
       x->set_neighbor(f[t], out_c[t]);
       for (std::size_t u = 0; u < 3; ++u)
         if (u != t) x->set_neighbor(f[u], T[u]);
-      relink(out_c[t], mirror_c[t], x);
-      relink(out_n[t], mirror_n[t], x);
+      out_c[t]->set_neighbor(mirror_c[t], x);
+      out_n[t]->set_neighbor(mirror_n[t], x);
     }
     v[std::size_t(i)]->set_cell(c);
     e->set_cell(c);
@@ -430,9 +446,9 @@ private:
       x->set_neighbor(i, out_n[t]);
       x->set_neighbor(j0, out_3[t]);
       x->set_neighbor(g[1 - t], U[1 - t]);
-      relink(out_c[t], mirror_c[t], x);
-      relink(out_n[t], mirror_n[t], x);
-      relink(out_3[t], mirror_3[t], x);
+      out_c[t]->set_neighbor(mirror_c[t], x);
+      out_n[t]->set_neighbor(mirror_n[t], x);
+      out_3[t]->set_neighbor(mirror_3[t], x);
     }
     for (int j = 0; j < 4; ++j) c3->set_vertex(j, Vertex_handle()); // dead (vertex 0 tells)
     dead_.push_back(c3);
@@ -452,7 +468,6 @@ private:
 
   std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
   std::vector<Record> journal_;
-  std::vector<Link> links_;
   std::vector<Cell_handle> created_, dead_;
   std::vector<New_edge> new_edges_;
   Statistics stats_;

@@ -58,11 +58,11 @@ TEST_P(Dtfe_on_inputs, GridConservesMass) {
   for (int n : {1, 5, 8}) {
     const auto grid = p3dt::dtfe_grid(t, rho, n);
     ASSERT_EQ(grid.size(), std::size_t(n * n * n));
-    const double h = in.domain.c / n;
+    const double voxel = in.domain.volume() / (n * n * n);
     double mass = 0;
     for (double g : grid) {
       EXPECT_GE(g, 0.0);
-      mass += g * h * h * h;
+      mass += g * voxel;
     }
     EXPECT_NEAR(mass / total, 1.0, 1e-12) << in.name << " n=" << n;
   }
@@ -83,7 +83,6 @@ TEST_P(Dtfe_on_inputs, LocationWeightsReproduceThePoint) {
   T_index t(in.domain.iso());
   triangulate_indexed(t, in.points);
   const auto queries = random_dyadic_points(200, in.domain, 7);
-  const double c = in.domain.c;
   T_index::Cell_handle hint;
   for (const Point_3& x : queries) {
     const auto loc = p3dt::dtfe_locate(t, x, hint);
@@ -99,7 +98,7 @@ TEST_P(Dtfe_on_inputs, LocationWeightsReproduceThePoint) {
     }
     EXPECT_NEAR(sum, 1.0, 1e-12);
     for (int a = 0; a < 3; ++a) { // y is a lattice translate of x
-      const double k = (y[std::size_t(a)] - x[a]) / c;
+      const double k = (y[std::size_t(a)] - x[a]) / in.domain.edge(a);
       EXPECT_NEAR(k, std::round(k), 1e-9) << in.name;
     }
   }
@@ -142,7 +141,7 @@ TEST_P(Dtfe_on_inputs, GradientsOfLinearFieldsPerCell) {
       f[k] = g[0] * p.x() + g[1] * p.y() + g[2] * p.z() + 7.0;
       for (int a = 0; a < 3; ++a) vel[k][std::size_t(a)] = A[a][0] * p.x() + A[a][1] * p.y() + A[a][2] * p.z();
     }
-    const double scale = 10 * std::abs(in.domain.a) + in.domain.c; // size of the coordinates
+    const double scale = 10 * std::abs(in.domain.a) + in.domain.longest(); // size of the coordinates
     const auto grad = p3dt::dtfe_gradient(t, c, f);
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(grad[std::size_t(a)], g[std::size_t(a)], 1e-6 * scale) << in.name;
     const p3dt::Velocity_gradient vg = p3dt::dtfe_velocity_gradient(t, c, vel);

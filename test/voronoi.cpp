@@ -2,13 +2,15 @@
 // double), contiguous volumes, Voronoi cells and neighbours, on random, clustered and lattice
 // inputs in the 1-sheeted torus and in the 27-sheeted covering.
 //
-// The sums are checked exactly with CGAL::Exact_rational (Σ Voronoi volumes = c^3, Σ
-// contiguous volumes = 4·c^3). The double versions are compared with the exact ones at a
-// relative tolerance of 1e-9 of c^3; why that tolerance: see doc/analysis.md, "Tolerances".
+// The sums are checked exactly with CGAL::Exact_rational (Σ Voronoi volumes = the box volume
+// c_x·c_y·c_z, Σ contiguous volumes = 4 times that). The double versions are compared with the
+// exact ones at a relative tolerance of 1e-9 of the box volume; why that tolerance: see
+// doc/analysis.md, "Tolerances".
 #include "support/analysis_helpers.h"
 
 #include <p3dt/Periodic_3_voronoi_3.h>
 
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
 
 #include <gtest/gtest.h>
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <set>
 #include <thread>
 
 namespace {
@@ -23,9 +26,9 @@ namespace {
 using namespace p3dt_test;
 using Exact = CGAL::Exact_rational;
 
-constexpr double tolerance = 1e-9; // relative to c^3, see doc/analysis.md
+constexpr double tolerance = 1e-9; // relative to the box volume, see doc/analysis.md
 
-Exact exact_cube(double c) { return Exact(c) * Exact(c) * Exact(c); }
+Exact exact_volume(const Domain& d) { return Exact(d.edge(0)) * Exact(d.edge(1)) * Exact(d.edge(2)); }
 
 class Voronoi_on_inputs : public ::testing::TestWithParam<Analysis_input> {};
 
@@ -49,7 +52,7 @@ TEST_P(Voronoi_on_inputs, ExactVoronoiVolumesSumToTheBoxVolume) {
     EXPECT_GT(v, Exact(0));
     sum += v;
   }
-  EXPECT_EQ(sum, exact_cube(in.domain.c)) << in.name;
+  EXPECT_EQ(sum, exact_volume(in.domain)) << in.name;
 }
 
 TEST_P(Voronoi_on_inputs, ExactContiguousVolumesSumToFourBoxVolumes) {
@@ -60,14 +63,14 @@ TEST_P(Voronoi_on_inputs, ExactContiguousVolumesSumToFourBoxVolumes) {
   ASSERT_EQ(vol.size(), in.points.size());
   Exact sum(0);
   for (const Exact& v : vol) sum += v;
-  EXPECT_EQ(sum, Exact(4) * exact_cube(in.domain.c)) << in.name;
+  EXPECT_EQ(sum, Exact(4) * exact_volume(in.domain)) << in.name;
 }
 
 TEST_P(Voronoi_on_inputs, DoubleVolumesAgreeWithExactOnes) {
   const Analysis_input& in = GetParam();
   T_index t(in.domain.iso());
   triangulate_indexed(t, in.points);
-  const double box = in.domain.c * in.domain.c * in.domain.c;
+  const double box = in.domain.volume();
   const auto exact = p3dt::voronoi_volumes<Exact>(t);
   const auto approx = p3dt::voronoi_volumes(t);
   const auto exact_w = p3dt::contiguous_voronoi_volumes<Exact>(t);
@@ -89,7 +92,7 @@ TEST_P(Voronoi_on_inputs, CellsAndNeighboursAgreeWithVolumes) {
   const Analysis_input& in = GetParam();
   T_index t(in.domain.iso());
   triangulate_indexed(t, in.points);
-  const double box = in.domain.c * in.domain.c * in.domain.c;
+  const double box = in.domain.volume();
   const auto vol = p3dt::voronoi_volumes(t);
   const auto nb = p3dt::voronoi_neighbors(t);
   ASSERT_EQ(nb.size(), in.points.size());
@@ -108,7 +111,7 @@ TEST_P(Voronoi_on_inputs, CellsAndNeighboursAgreeWithVolumes) {
       for (const Point_3& x : f.polygon) {
         const double dv = std::sqrt(CGAL::to_double(CGAL::squared_distance(x, v->point())));
         const double dq = std::sqrt(CGAL::to_double(CGAL::squared_distance(x, q)));
-        EXPECT_NEAR(dv, dq, 1e-9 * in.domain.c);
+        EXPECT_NEAR(dv, dq, 1e-9 * in.domain.longest());
       }
       // The neighbour list has the same face (same neighbour, offset and area).
       bool found = false;
@@ -129,12 +132,12 @@ TEST_P(Voronoi_on_inputs, CircumcentresAreEquidistantAndDualsInTheDomain) {
     const Point_3 x = p3dt::circumcenter(t, c);
     const double r0 = std::sqrt(CGAL::to_double(CGAL::squared_distance(x, t.point(c, 0))));
     for (int i = 1; i < 4; ++i)
-      EXPECT_NEAR(std::sqrt(CGAL::to_double(CGAL::squared_distance(x, t.point(c, i)))), r0, 1e-9 * in.domain.c);
+      EXPECT_NEAR(std::sqrt(CGAL::to_double(CGAL::squared_distance(x, t.point(c, i)))), r0, 1e-9 * in.domain.longest());
     const Point_3 y = p3dt::dual(t, c);
     for (int a = 0; a < 3; ++a) {
       EXPECT_GE(y[a], in.domain.a);
-      EXPECT_LT(y[a], in.domain.a + in.domain.c);
-      const double shift = (y[a] - x[a]) / in.domain.c; // an integer number of periods
+      EXPECT_LT(y[a], in.domain.a + in.domain.edge(a));
+      const double shift = (y[a] - x[a]) / in.domain.edge(a); // an integer number of periods
       EXPECT_NEAR(shift, std::round(shift), 1e-9);
     }
   }
@@ -167,6 +170,39 @@ TEST(Voronoi, CubicGridCellsAreCubes) {
   }
 }
 
+// In a cuboid the Voronoi cells of a grid are boxes: with spacings (1/4, 1/4, 1/4) in the
+// 2:1:1 box, cubes of volume 1/64; with (1/8, 1/8, 1/2) in the 1:1:4 box of edges (1/2, 1/2,
+// 2), boxes of 1/128 whose faces have areas 1/16 (four) and 1/64 (two).
+TEST(Voronoi, CuboidGridCellsAreBoxes) {
+  struct Case {
+    Domain d;
+    std::array<int, 3> k;
+    Exact volume;
+    std::multiset<double> areas;
+  };
+  const std::vector<Case> cases = {
+      {Domain{0.0, 1.0, {{2, 1, 1}}}, {{8, 4, 4}}, Exact(1) / Exact(64), {1.0 / 16, 1.0 / 16, 1.0 / 16, 1.0 / 16, 1.0 / 16, 1.0 / 16}},
+      {Domain{-1.0, 0.5, {{1, 1, 4}}}, {{4, 4, 4}}, Exact(1) / Exact(128), {1.0 / 64, 1.0 / 64, 1.0 / 16, 1.0 / 16, 1.0 / 16, 1.0 / 16}}};
+  for (const Case& c : cases) {
+    T_index t(c.d.iso());
+    triangulate_indexed(t, box_grid(c.k, c.d));
+    ASSERT_TRUE(t.is_valid());
+    for (const Exact& v : p3dt::voronoi_volumes<Exact>(t)) EXPECT_EQ(v, c.volume) << c.d.name();
+    Exact contiguous(0);
+    for (const Exact& v : p3dt::contiguous_voronoi_volumes<Exact>(t)) contiguous += v;
+    EXPECT_EQ(contiguous, Exact(4) * exact_volume(c.d)) << c.d.name();
+    for (auto v : t.unique_vertex_handles()) {
+      const auto cell = p3dt::voronoi_cell(t, v);
+      EXPECT_NEAR(cell.volume, CGAL::to_double(c.volume), 1e-15) << c.d.name();
+      std::multiset<double> areas;
+      for (const auto& f : cell.faces)
+        if (f.area > 1e-12) areas.insert(f.area);
+      ASSERT_EQ(areas.size(), c.areas.size()) << c.d.name();
+      for (auto x = areas.begin(), y = c.areas.begin(); x != areas.end(); ++x, ++y) EXPECT_NEAR(*x, *y, 1e-15);
+    }
+  }
+}
+
 TEST(Voronoi, BccCellsAreTruncatedOctahedra) {
   T_index t(unit_cube.iso());
   triangulate_indexed(t, bcc_lattice(4, unit_cube));
@@ -184,8 +220,8 @@ TEST(Voronoi, OnePointOwnsTheTorus) {
   T_index t(big_cube.iso());
   triangulate_indexed(t, {Point_3(3, -7, 12.5)});
   ASSERT_FALSE(t.is_1_cover());
-  EXPECT_EQ(p3dt::voronoi_volumes<Exact>(t)[0], exact_cube(100));
-  EXPECT_EQ(p3dt::contiguous_voronoi_volumes<Exact>(t)[0], Exact(4) * exact_cube(100));
+  EXPECT_EQ(p3dt::voronoi_volumes<Exact>(t)[0], exact_volume(big_cube));
+  EXPECT_EQ(p3dt::contiguous_voronoi_volumes<Exact>(t)[0], Exact(4) * exact_volume(big_cube));
   const auto cell = p3dt::voronoi_cell(t, t.unique_vertices_begin().base());
   EXPECT_NEAR(cell.volume, 1e6, 1e-3);
   int faces = 0;
@@ -293,6 +329,39 @@ TEST(Voronoi, ProgressIsReportedAndCancels) {
   EXPECT_TRUE(p3dt::voronoi_neighbors(t, p3dt::Info_index(), 0, stop_at_half).empty());
   EXPECT_GT(calls, 3);
   EXPECT_TRUE(t.is_valid()); // the triangulation is untouched
+}
+
+
+// With an exact kernel the exact volumes are those of the points themselves: a coordinate or
+// a domain edge that is not a double (1/3) is refused rather than rounded; doubles (dyadic
+// here) give the exact volumes, which sum to the box volume.
+TEST(Voronoi, ExactVolumesRefuseCoordinatesThatAreNotDoubles) {
+  using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+  using Gt_e = p3dt::Periodic_3_Delaunay_triangulation_traits_3<Epeck>;
+  using Vb_e = CGAL::Triangulation_vertex_base_with_info_3<
+      std::size_t, Gt_e, CGAL::Triangulation_vertex_base_3<Gt_e, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
+  using Cb_e = CGAL::Triangulation_cell_base_3<Gt_e, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
+  using T_e = p3dt::Periodic_3_Delaunay_triangulation_3<Gt_e, CGAL::Triangulation_data_structure_3<Vb_e, Cb_e>>;
+  const std::vector<Point_3> pts = random_dyadic_points(200, unit_cube, 25);
+  for (const Epeck::FT c : {Epeck::FT(1), Epeck::FT(1) / 3}) {
+    T_e t(Gt_e::Iso_cuboid_3(Epeck::Point_3(0, 0, 0), Epeck::Point_3(c, c, 2 * c)));
+    std::vector<std::pair<Epeck::Point_3, std::size_t>> in;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      in.emplace_back(Epeck::Point_3(c * pts[i].x(), c * pts[i].y(), 2 * c * pts[i].z()), i);
+    t.insert(in.begin(), in.end());
+    ASSERT_TRUE(t.is_valid());
+    if (c == Epeck::FT(1)) {
+      Exact sum(0);
+      for (const Exact& v : p3dt::voronoi_volumes<Exact>(t)) sum += v;
+      EXPECT_EQ(sum, Exact(2));
+    } else {
+      EXPECT_THROW(p3dt::voronoi_volumes<Exact>(t), std::invalid_argument);
+      EXPECT_THROW(p3dt::contiguous_voronoi_volumes<Exact>(t), std::invalid_argument);
+      double sum = 0; // in double, rounding is expected
+      for (double v : p3dt::voronoi_volumes(t)) sum += v;
+      EXPECT_NEAR(sum, 2.0 / 27, 1e-12);
+    }
+  }
 }
 
 } // namespace

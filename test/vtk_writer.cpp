@@ -102,8 +102,7 @@ TEST_P(Vtk_on_inputs, DelaunayGridCoversTheTorusOnce) {
     EXPECT_GT(v, 0.0);
     sum += v;
   }
-  const double box = in.domain.c * in.domain.c * in.domain.c;
-  EXPECT_NEAR(sum / box, 1.0, 1e-12) << in.name;
+  EXPECT_NEAR(sum / in.domain.volume(), 1.0, 1e-12) << in.name;
   EXPECT_EQ(array_values(doc, "density").size(), g.grid.number_of_points());
   EXPECT_TRUE(points.empty());
 }
@@ -119,7 +118,7 @@ TEST_P(Vtk_on_inputs, VoronoiGridHasOnePolyhedronPerVertex) {
   const auto volume = array_values(doc, "voronoi_volume");
   double sum = 0;
   for (double v : volume) sum += v;
-  EXPECT_NEAR(sum / (in.domain.c * in.domain.c * in.domain.c), 1.0, 1e-9);
+  EXPECT_NEAR(sum / in.domain.volume(), 1.0, 1e-9) << in.name;
   EXPECT_EQ(array_values(doc, "types"), std::vector<double>(in.points.size(), 42));
 }
 

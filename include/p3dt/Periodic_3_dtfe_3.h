@@ -73,10 +73,10 @@ Dtfe_location<Tr> dtfe_locate(const Tr& t, const typename Tr::Point& x,
   typename Tr::Locate_type lt;
   int li, lj;
   const typename Tr::Cell_handle c = t.locate(x, lo, lt, li, lj, hint);
-  const double edge = internal::domain_edge<double>(t);
-  const auto r = internal::cell_frame<double>(t, c, 0, edge);
+  const V edges = internal::domain_edges<double>(t);
+  const auto r = internal::cell_frame<double>(t, c, 0, edges);
   const auto p0 = t.periodic_point(c, 0);
-  const V q = internal::lifted_difference(t.canonicalize_point(x), lo, p0.first, p0.second, edge);
+  const V q = internal::lifted_difference(t.canonicalize_point(x), lo, p0.first, p0.second, edges);
   const double det = internal::triple(r[1], r[2], r[3]);
   Dtfe_location<Tr> out;
   out.cell = c;
@@ -121,7 +121,7 @@ inline std::array<double, 3> linear_gradient(const std::array<Vec3<double>, 4>& 
 template <class Tr, class Index = Info_index>
 std::array<double, 3> dtfe_gradient(const Tr& t, typename Tr::Cell_handle c, const std::vector<double>& field,
                                     const Index& index = Index()) {
-  const auto r = internal::cell_frame<double>(t, c, 0, internal::domain_edge<double>(t));
+  const auto r = internal::cell_frame<double>(t, c, 0, internal::domain_edges<double>(t));
   double f[4];
   for (int i = 0; i < 4; ++i) f[i] = field[index(t.original(c->vertex(i)))];
   return internal::linear_gradient(r, f);
@@ -149,7 +149,7 @@ Velocity_gradient dtfe_velocity_gradient(const Tr& t, typename Tr::Cell_handle c
                                          const std::vector<std::array<double, 3>>& velocity,
                                          const Index& index = Index()) {
   Velocity_gradient g;
-  const auto r = internal::cell_frame<double>(t, c, 0, internal::domain_edge<double>(t));
+  const auto r = internal::cell_frame<double>(t, c, 0, internal::domain_edges<double>(t));
   std::size_t k[4];
   for (int i = 0; i < 4; ++i) k[i] = index(t.original(c->vertex(i)));
   for (std::size_t a = 0; a < 3; ++a) {
@@ -165,8 +165,9 @@ Velocity_gradient dtfe_velocity_gradient(const Tr& t, typename Tr::Cell_handle c
 /// domain: value = (integral of the linear interpolation over the voxel) / (voxel volume),
 /// computed by cutting every tetrahedron along the grid planes (internal/Grid_integration.h),
 /// not by point sampling. So the grid conserves mass: Σ voxels × voxel volume = Σ ρ_i V(W_i)/4
-/// = the total mass, for the density field. Voxel (ix, iy, iz) covers [a + ix·h, a +
-/// (ix+1)·h) × ... with h = c/n and is stored at ix + n·(iy + n·iz) (x fastest). Throws
+/// = the total mass, for the density field. Voxel (ix, iy, iz) covers [a_x + ix·h_x, a_x +
+/// (ix+1)·h_x) × ... with h_x = c_x/n (and so on: in a cuboid the voxels are boxes of the same
+/// proportions) and is stored at ix + n·(iy + n·iz) (x fastest). Throws
 /// std::invalid_argument unless n ≥ 1. Empty on cancel.
 template <class Tr, class Index = Info_index>
 std::vector<double> dtfe_grid(const Tr& t, const std::vector<double>& field, int n, const Index& index = Index(),
@@ -174,17 +175,17 @@ std::vector<double> dtfe_grid(const Tr& t, const std::vector<double>& field, int
   if (n < 1) throw std::invalid_argument("p3dt: a DTFE grid needs n >= 1, got " + std::to_string(n));
   const std::size_t nn = std::size_t(n);
   std::vector<double> grid(nn * nn * nn, 0.0);
-  const double edge = internal::domain_edge<double>(t);
+  const internal::Vec3<double> edges = internal::domain_edges<double>(t);
   internal::Voxel_grid g{{CGAL::to_double(t.domain().xmin()), CGAL::to_double(t.domain().ymin()),
                           CGAL::to_double(t.domain().zmin())},
-                         edge / n,
+                         {edges.x / n, edges.y / n, edges.z / n},
                          n};
   internal::Voxel_integrator integrate(g);
   internal::Progress_reporter report(progress, t.number_of_cells());
   std::size_t done = 0;
   for (auto c : t.unique_cell_handles()) {
     if (!report(done++)) return {};
-    const auto r = internal::cell_frame<double>(t, c, 0, edge);
+    const auto r = internal::cell_frame<double>(t, c, 0, edges);
     const auto p0 = t.point(c, 0); // the lifted vertex 0; the others relative to it
     const internal::Vec3<double> base(CGAL::to_double(p0.x()), CGAL::to_double(p0.y()), CGAL::to_double(p0.z()));
     internal::Field_tetrahedron tet;
@@ -196,7 +197,7 @@ std::vector<double> dtfe_grid(const Tr& t, const std::vector<double>& field, int
       grid[std::size_t(ix) + nn * (std::size_t(iy) + nn * std::size_t(iz))] += integral;
     });
   }
-  const double voxel = g.h * g.h * g.h;
+  const double voxel = g.h[0] * g.h[1] * g.h[2];
   for (double& v : grid) v /= voxel;
   if (!report.finish()) return {};
   return grid;

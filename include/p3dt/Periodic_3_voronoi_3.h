@@ -39,7 +39,7 @@ namespace p3dt {
 template <class Tr>
 typename Tr::Point circumcenter(const Tr& t, typename Tr::Cell_handle c) {
   using V = internal::Vec3<double>;
-  const auto r = internal::cell_frame<double>(t, c, 0, internal::domain_edge<double>(t));
+  const auto r = internal::cell_frame<double>(t, c, 0, internal::domain_edges<double>(t));
   const V cc = internal::tetrahedron_circumcentre(r[1], r[2], r[3]);
   const typename Tr::Point p0 = t.point(c, 0);
   return typename Tr::Point(CGAL::to_double(p0.x()) + cc.x, CGAL::to_double(p0.y()) + cc.y,
@@ -56,8 +56,9 @@ typename Tr::Point dual(const Tr& t, typename Tr::Cell_handle c) {
 // ---- Volumes ---------------------------------------------------------------------------------
 
 /// The volume of the Voronoi cell of every vertex, indexed by input index (see the file
-/// comment). Sum over all vertices: the volume c^3 of the torus (exactly with
-/// CGAL::Exact_rational).
+/// comment). Sum over all vertices: the volume c_x·c_y·c_z of the torus (exactly with
+/// CGAL::Exact_rational, which throws std::invalid_argument if a coordinate or an edge of the
+/// domain is not a double).
 ///
 /// Method: each cell contributes, for each of its vertices i and edges (i, j), the signed
 /// volumes of the tetrahedra (p_i, midpoint of ij, circumcentre of a facet through ij,
@@ -71,7 +72,7 @@ std::vector<NT> voronoi_volumes(const Tr& t, const Index& index = Index(), std::
                                 const Progress_callback& progress = Progress_callback());
 
 /// The contiguous Voronoi volume of every vertex: the total volume of the tetrahedra incident
-/// to it (the "contiguous Voronoi cell" W_i of the DTFE). Sum: 4·c^3 (every tetrahedron is
+/// to it (the "contiguous Voronoi cell" W_i of the DTFE). Sum: 4·c_x·c_y·c_z (every tetrahedron is
 /// counted by its four vertices; exactly with CGAL::Exact_rational). Arguments as
 /// voronoi_volumes().
 template <class NT = double, class Tr, class Index = Info_index>
@@ -135,9 +136,9 @@ namespace internal {
 template <class Tr>
 Vec3<double> dual_face(const Tr& t, typename Tr::Cell_handle c, int i, int j, Vec3<double>& d,
                        std::vector<Vec3<double>>* polygon) {
-  const double edge = domain_edge<double>(t);
+  const Vec3<double> edges = domain_edges<double>(t);
   const auto vi = c->vertex(i);
-  const auto ri = cell_frame<double>(t, c, i, edge);
+  const auto ri = cell_frame<double>(t, c, i, edges);
   d = ri[std::size_t(j)];
   std::vector<Vec3<double>> local;
   std::vector<Vec3<double>>& corners = polygon ? *polygon : local;
@@ -147,7 +148,7 @@ Vec3<double> dual_face(const Tr& t, typename Tr::Cell_handle c, int i, int j, Ve
   do {
     const typename Tr::Cell_handle cc = circ;
     const int ii = cc->index(vi);
-    const auto r = cell_frame<double>(t, cc, ii, edge);
+    const auto r = cell_frame<double>(t, cc, ii, edges);
     int a[3], n = 0;
     for (int m = 0; m < 4; ++m)
       if (m != ii) a[n++] = m;
@@ -193,12 +194,12 @@ std::vector<NT> voronoi_volumes(const Tr& t, const Index& index, std::size_t n,
   n = internal::input_size(t, index, n);
   std::vector<NT> volume(n, internal::missing_value<NT>());
   for (auto v : t.unique_vertex_handles()) volume[index(v)] = NT(0);
-  const NT edge = internal::domain_edge<NT>(t);
+  const internal::Vec3<NT> edges = internal::domain_edges<NT>(t);
   internal::Progress_reporter report(progress, t.number_of_cells());
   std::size_t done = 0;
   for (auto c : t.unique_cell_handles()) {
     if (!report(done++)) return {};
-    const auto r = internal::cell_frame<NT>(t, c, 0, edge); // r[0] is the origin
+    const auto r = internal::cell_frame<NT>(t, c, 0, edges); // r[0] is the origin
     const V cc = internal::tetrahedron_circumcentre(r[1], r[2], r[3]);
     std::array<V, 4> facet_cc; // circumcentre of the facet opposite l
     for (int l = 0; l < 4; ++l) {
@@ -232,12 +233,12 @@ std::vector<NT> contiguous_voronoi_volumes(const Tr& t, const Index& index, std:
   n = internal::input_size(t, index, n);
   std::vector<NT> volume(n, internal::missing_value<NT>());
   for (auto v : t.unique_vertex_handles()) volume[index(v)] = NT(0);
-  const NT edge = internal::domain_edge<NT>(t);
+  const internal::Vec3<NT> edges = internal::domain_edges<NT>(t);
   internal::Progress_reporter report(progress, t.number_of_cells());
   std::size_t done = 0;
   for (auto c : t.unique_cell_handles()) {
     if (!report(done++)) return {};
-    const auto r = internal::cell_frame<NT>(t, c, 0, edge);
+    const auto r = internal::cell_frame<NT>(t, c, 0, edges);
     const NT six_v = internal::triple(r[1], r[2], r[3]); // positive: cells are oriented
     for (int i = 0; i < 4; ++i) volume[index(t.original(c->vertex(i)))] += six_v / NT(6);
   }

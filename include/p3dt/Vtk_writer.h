@@ -235,7 +235,7 @@ Periodic_vtk_grid delaunay_vtk_grid(const Tr& t, const Index& index = Index()) {
     out.point_index.push_back(i);
   }
   std::vector<double> volume;
-  const double edge = internal::domain_edge<double>(t);
+  const internal::Vec3<double> edges = internal::domain_edges<double>(t);
   for (auto c : t.unique_cell_handles()) {
     std::array<std::int64_t, 4> ids;
     for (int i = 0; i < 4; ++i) {
@@ -249,7 +249,7 @@ Periodic_vtk_grid delaunay_vtk_grid(const Tr& t, const Index& index = Index()) {
       }
     }
     out.grid.add_tetrahedron(ids);
-    const auto r = internal::cell_frame<double>(t, c, 0, edge);
+    const auto r = internal::cell_frame<double>(t, c, 0, edges);
     volume.push_back(internal::triple(r[1], r[2], r[3]) / 6);
   }
   std::vector<std::int64_t> input(out.point_index.begin(), out.point_index.end());

@@ -1,6 +1,6 @@
 // Shared helpers of the analysis tests (voronoi.cpp, dtfe.cpp, vtk_writer.cpp): a
 // triangulation whose vertices carry their input index, and the named inputs every analysis
-// check runs on (random, clustered, lattice; 1 sheet and the covering).
+// check runs on (random, clustered, lattice; cubes and cuboids; 1 sheet and the covering).
 #ifndef P3DT_TEST_SUPPORT_ANALYSIS_HELPERS_H
 #define P3DT_TEST_SUPPORT_ANALYSIS_HELPERS_H
 
@@ -36,8 +36,9 @@ struct Analysis_input {
   bool one_sheet; // expected state after the range insertion
 };
 
-/// Random, clustered and lattice inputs in both states. Lattices are exact (dyadic spacing)
-/// and maximally degenerate: every Voronoi vertex is shared by several Delaunay cells.
+/// Random, clustered and lattice inputs in both states, in cubes and in cuboids. Lattices are
+/// exact (dyadic spacing) and maximally degenerate: every Voronoi vertex is shared by several
+/// Delaunay cells.
 inline std::vector<Analysis_input> analysis_inputs() {
   std::vector<Analysis_input> in;
   in.push_back({"random_300", unit_cube, random_dyadic_points(300, unit_cube, 11), true});
@@ -59,6 +60,12 @@ inline std::vector<Analysis_input> analysis_inputs() {
   in.push_back({"one_point_covering", unit_cube, {Point_3(0.25, 0.5, 0.125)}, false});
   in.push_back({"random_6_covering", unit_cube, random_dyadic_points(6, unit_cube, 16), false});
   in.push_back({"cubic_grid_2_covering", unit_cube, cubic_grid(2, unit_cube), false});
+  // Cuboids: every axis has its own period (and the 1:2:3 box its corner at -1/2).
+  const Domain box_1_1_4{0.0, 0.5, {{1, 1, 4}}}, box_2_1_1{0.0, 1.0, {{2, 1, 1}}}, box_1_2_3{-0.5, 1.0, {{1, 2, 3}}};
+  in.push_back({"random_300_box_1_1_4", box_1_1_4, random_dyadic_points(300, box_1_1_4, 19), true});
+  in.push_back({"bcc_lattice_4_box_1_1_4", box_1_1_4, bcc_lattice(4, box_1_1_4), true});
+  in.push_back({"cube_grid_8x4x4_box_2_1_1", box_2_1_1, box_grid({8, 4, 4}, box_2_1_1), true});
+  in.push_back({"random_400_box_1_2_3_covering", box_1_2_3, random_dyadic_points(400, box_1_2_3, 17), false});
   return in;
 }
 

@@ -37,15 +37,23 @@ using Exact = CGAL::Exact_rational;
 
 // ---- Domains ------------------------------------------------------------------------------
 
-// The cube [a, a+c)^3 (the same a on every axis, as the library's domains).
+// The box [a, a+c·ratio) (the same a on every axis); a cube [a, a+c)^3 unless a ratio is not 1.
 struct Domain {
   double a = 0;
   double c = 1;
-  Gt::Iso_cuboid_3 iso() const { return Gt::Iso_cuboid_3(a, a, a, a + c, a + c, a + c); }
+  std::array<double, 3> ratio{{1, 1, 1}}; // the edges are c·ratio: a cuboid unless all are 1
+  double edge(int axis) const { return c * ratio[std::size_t(axis)]; }
+  std::array<double, 3> edges() const { return {edge(0), edge(1), edge(2)}; }
+  double volume() const { return edge(0) * edge(1) * edge(2); }
+  double longest() const { return std::max({edge(0), edge(1), edge(2)}); }
+  Gt::Iso_cuboid_3 iso() const { return Gt::Iso_cuboid_3(a, a, a, a + edge(0), a + edge(1), a + edge(2)); }
   std::array<double, 3> corner() const { return {a, a, a}; }
   std::string name() const {
     std::ostringstream s;
-    s << "[" << a << "," << a + c << ")^3";
+    if (ratio == std::array<double, 3>{{1, 1, 1}})
+      s << "[" << a << "," << a + c << ")^3";
+    else
+      s << "[" << a << "," << a + edge(0) << ")x[" << a << "," << a + edge(1) << ")x[" << a << "," << a + edge(2) << ")";
     return s.str();
   }
 };
@@ -74,9 +82,9 @@ inline std::vector<Point_3> random_dyadic_box_points(std::size_t n, const std::a
   return pts;
 }
 
-// The same in the cube d.
+// The same in the box d.
 inline std::vector<Point_3> random_dyadic_points(std::size_t n, const Domain& d, std::uint32_t seed) {
-  return random_dyadic_box_points(n, {d.a, d.a, d.a}, {d.c, d.c, d.c}, seed);
+  return random_dyadic_box_points(n, d.corner(), d.edges(), seed);
 }
 
 // n distinct dyadic points in the small cube [centre - r, centre + r)^3 (r = c*2^-b).
@@ -95,36 +103,40 @@ inline std::vector<Point_3> dyadic_cluster(std::size_t n, const Point_3& centre,
   return pts;
 }
 
-// The k^3 grid a + (c/k)*(i,j,l) (exact when c/k is dyadic).
-inline std::vector<Point_3> cubic_grid(int k, const Domain& d) {
+// The grid of k[0] × k[1] × k[2] points a + (c_x/k[0]·i, c_y/k[1]·j, c_z/k[2]·l) (exact when
+// each c/k is dyadic).
+inline std::vector<Point_3> box_grid(const std::array<int, 3>& k, const Domain& d) {
   std::vector<Point_3> pts;
-  const double s = d.c / k;
-  for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j)
-      for (int l = 0; l < k; ++l) pts.emplace_back(d.a + s * i, d.a + s * j, d.a + s * l);
+  const double sx = d.edge(0) / k[0], sy = d.edge(1) / k[1], sz = d.edge(2) / k[2];
+  for (int i = 0; i < k[0]; ++i)
+    for (int j = 0; j < k[1]; ++j)
+      for (int l = 0; l < k[2]; ++l) pts.emplace_back(d.a + sx * i, d.a + sy * j, d.a + sz * l);
   return pts;
 }
+
+// The k^3 grid a + (c/k)*(i,j,l) (exact when c/k is dyadic).
+inline std::vector<Point_3> cubic_grid(int k, const Domain& d) { return box_grid({k, k, k}, d); }
 
 // Body-centred cubic lattice: the k^3 grid plus the centre of every grid cube.
 inline std::vector<Point_3> bcc_lattice(int k, const Domain& d) {
   std::vector<Point_3> pts = cubic_grid(k, d);
-  const double s = d.c / k;
+  const double sx = d.edge(0) / k, sy = d.edge(1) / k, sz = d.edge(2) / k;
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j)
-      for (int l = 0; l < k; ++l) pts.emplace_back(d.a + s * (i + 0.5), d.a + s * (j + 0.5), d.a + s * (l + 0.5));
+      for (int l = 0; l < k; ++l) pts.emplace_back(d.a + sx * (i + 0.5), d.a + sy * (j + 0.5), d.a + sz * (l + 0.5));
   return pts;
 }
 
 // Face-centred cubic lattice: the k^3 grid plus the centre of every face of every grid cube.
 inline std::vector<Point_3> fcc_lattice(int k, const Domain& d) {
   std::vector<Point_3> pts = cubic_grid(k, d);
-  const double s = d.c / k;
+  const double sx = d.edge(0) / k, sy = d.edge(1) / k, sz = d.edge(2) / k;
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j)
       for (int l = 0; l < k; ++l) {
-        pts.emplace_back(d.a + s * (i + 0.5), d.a + s * (j + 0.5), d.a + s * l);
-        pts.emplace_back(d.a + s * (i + 0.5), d.a + s * j, d.a + s * (l + 0.5));
-        pts.emplace_back(d.a + s * i, d.a + s * (j + 0.5), d.a + s * (l + 0.5));
+        pts.emplace_back(d.a + sx * (i + 0.5), d.a + sy * (j + 0.5), d.a + sz * l);
+        pts.emplace_back(d.a + sx * (i + 0.5), d.a + sy * j, d.a + sz * (l + 0.5));
+        pts.emplace_back(d.a + sx * i, d.a + sy * (j + 0.5), d.a + sz * (l + 0.5));
       }
   return pts;
 }

@@ -5,8 +5,9 @@
 // the same formulas run in double (fast) and in CGAL::Exact_rational (exact).
 //
 // Every construction is made in a *translated frame*: the vertices of a lifted cell are
-// expressed relative to one of them, r_j = (p_j - p_b) + (k_j - k_b)·c. With exact rationals
-// this is exact (p, c are doubles, k integers). In double the differences are small numbers
+// expressed relative to one of them, r_j = (p_j - p_b) + (k_j - k_b)·c, where (k·c) multiplies
+// each axis by its own period (a cuboid's three edges). With exact rationals this is exact (p,
+// c are doubles, k integers). In double the differences are small numbers
 // whatever the lifts, so the circumcentre formulas below lose no accuracy to large absolute
 // coordinates (the lifted point p + k·c is never formed).
 #ifndef P3DT_INTERNAL_DUAL_GEOMETRY_H
@@ -17,6 +18,8 @@
 #include <CGAL/number_utils.h>
 
 #include <array>
+#include <stdexcept>
+#include <type_traits>
 
 namespace p3dt {
 namespace internal {
@@ -55,20 +58,25 @@ NT triple(const Vec3<NT>& a, const Vec3<NT>& b, const Vec3<NT>& c) {
   return dot(a, cross(b, c));
 }
 
-/// The number type NT of a kernel coordinate. Coordinates of the kernels p3dt is used with
-/// are doubles, so the conversion is exact for double and for CGAL::Exact_rational.
+/// The number type NT of a kernel coordinate, through double: exact for CGAL::Exact_rational
+/// when the coordinate is a double. An exact NT asked of a coordinate that is not (an exact
+/// kernel's 1/3) throws std::invalid_argument rather than give the results of a rounded input.
 template <class NT, class FT>
 NT to_nt(const FT& x) {
-  return NT(CGAL::to_double(x));
+  const double d = CGAL::to_double(x);
+  if constexpr (!std::is_same<NT, double>::value && !std::is_same<FT, double>::value)
+    if (!(FT(d) == x))
+      throw std::invalid_argument("p3dt: exact dual constructions need coordinates and domain edges that are doubles");
+  return NT(d);
 }
 
-/// (q + kq·c) - (p + kp·c), exact for an exact NT.
+/// (q + kq·c) - (p + kp·c), exact for an exact NT; c holds the domain's three edge lengths.
 template <class NT, class Point>
 Vec3<NT> lifted_difference(const Point& q, const Periodic_3_offset_3& kq, const Point& p,
-                           const Periodic_3_offset_3& kp, const NT& c) {
-  return {(to_nt<NT>(q.x()) - to_nt<NT>(p.x())) + NT(kq[0] - kp[0]) * c,
-          (to_nt<NT>(q.y()) - to_nt<NT>(p.y())) + NT(kq[1] - kp[1]) * c,
-          (to_nt<NT>(q.z()) - to_nt<NT>(p.z())) + NT(kq[2] - kp[2]) * c};
+                           const Periodic_3_offset_3& kp, const Vec3<NT>& c) {
+  return {(to_nt<NT>(q.x()) - to_nt<NT>(p.x())) + NT(kq[0] - kp[0]) * c.x,
+          (to_nt<NT>(q.y()) - to_nt<NT>(p.y())) + NT(kq[1] - kp[1]) * c.y,
+          (to_nt<NT>(q.z()) - to_nt<NT>(p.z())) + NT(kq[2] - kp[2]) * c.z};
 }
 
 /// Circumcentre of the tetrahedron (0, u, v, w), which must not be flat.
@@ -88,21 +96,23 @@ Vec3<NT> triangle_circumcentre(const Vec3<NT>& u, const Vec3<NT>& v) {
 /// The lifted vertices of cell c of triangulation t relative to its vertex `base`:
 /// r_j = (p_j + k_j·c) - (p_base + k_base·c).
 template <class NT, class Tr>
-std::array<Vec3<NT>, 4> cell_frame(const Tr& t, typename Tr::Cell_handle c, int base, const NT& edge) {
+std::array<Vec3<NT>, 4> cell_frame(const Tr& t, typename Tr::Cell_handle c, int base, const Vec3<NT>& edges) {
   std::array<Vec3<NT>, 4> r;
   const auto pb = t.periodic_point(c, base);
   for (int j = 0; j < 4; ++j) {
     if (j == base) continue;
     const auto pj = t.periodic_point(c, j);
-    r[std::size_t(j)] = lifted_difference(pj.first, pj.second, pb.first, pb.second, edge);
+    r[std::size_t(j)] = lifted_difference(pj.first, pj.second, pb.first, pb.second, edges);
   }
   return r;
 }
 
-/// The domain's edge length c in NT.
+/// The domain's edge lengths (c_x, c_y, c_z) in NT.
 template <class NT, class Tr>
-NT domain_edge(const Tr& t) {
-  return to_nt<NT>(t.domain().xmax()) - to_nt<NT>(t.domain().xmin());
+Vec3<NT> domain_edges(const Tr& t) {
+  const auto& d = t.domain();
+  return {to_nt<NT>(d.xmax()) - to_nt<NT>(d.xmin()), to_nt<NT>(d.ymax()) - to_nt<NT>(d.ymin()),
+          to_nt<NT>(d.zmax()) - to_nt<NT>(d.zmin())};
 }
 
 /// For an edge (i, j) of a positively oriented tetrahedron (0,1,2,3), the other two vertices

@@ -36,18 +36,19 @@ inline double volume(const Field_tetrahedron& t) {
   return std::abs(triple(t.p[1] - t.p[0], t.p[2] - t.p[0], t.p[3] - t.p[0])) / 6;
 }
 
-/// The regular grid: N^3 voxels of edge h from `origin` (periodic: indices wrap modulo N).
+/// The regular grid: N^3 voxels of edges h[0] × h[1] × h[2] from `origin` (periodic: indices
+/// wrap modulo N).
 struct Voxel_grid {
   std::array<double, 3> origin;
-  double h;
+  std::array<double, 3> h;
   int n;
   /// The voxel index of a coordinate along an axis, wrapped into 0..n-1.
   int index(double x, int axis) const {
-    const long i = static_cast<long>(std::floor((x - origin[std::size_t(axis)]) / h));
+    const long i = static_cast<long>(std::floor((x - origin[std::size_t(axis)]) / h[std::size_t(axis)]));
     const long m = ((i % n) + n) % n;
     return static_cast<int>(m);
   }
-  double plane(long i, int axis) const { return origin[std::size_t(axis)] + double(i) * h; }
+  double plane(long i, int axis) const { return origin[std::size_t(axis)] + double(i) * h[std::size_t(axis)]; }
 };
 
 namespace detail {
@@ -134,7 +135,7 @@ public:
         // piece itself (above plane(i), then below plane(i+1)): at most 3 x 3 tetrahedra per
         // slab. Cutting the remainder again and again instead would multiply the pieces by up
         // to 3 per plane.
-        long i = static_cast<long>(std::floor((lo - g_.origin[std::size_t(axis)]) / g_.h));
+        long i = static_cast<long>(std::floor((lo - g_.origin[std::size_t(axis)]) / g_.h[std::size_t(axis)]));
         if (!(g_.plane(i + 1, axis) < hi)) {
           next_.push_back(piece); // within one slab
           continue;

@@ -459,6 +459,42 @@ TEST(Move, BulkTranslatedLatticeAndPartialUpdate) {
   EXPECT_TRUE(valid(t));
 }
 
+// A few vertices jumping far (a particle re-inserted elsewhere): their cells turn over, which
+// in a small triangulation is reason enough to give up the update in place; the few movers
+// then go one by one instead of a rebuild of every point.
+TEST(Move, BulkFewFarMoversGoOneByOne) {
+  for (const std::size_t n : {std::size_t(300), std::size_t(2000)}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::vector<Point_3> pts = random_dyadic_points(n, unit_cube, 130);
+    Ti t(unit_cube.iso());
+    std::vector<std::pair<Point_3, int>> with_info;
+    for (std::size_t i = 0; i < n; ++i) with_info.emplace_back(pts[i], int(i));
+    t.insert(with_info.begin(), with_info.end());
+    ASSERT_TRUE(t.is_1_cover());
+    std::vector<Ti::Vertex_handle> h(n);
+    for (Ti::Vertex_handle v : t.unique_vertex_handles()) h[std::size_t(v->info())] = v;
+    const std::size_t k = n / 100;
+    const std::vector<Point_3> far = random_dyadic_points(k, unit_cube, 131);
+    std::vector<Point_3> now = pts;
+    std::vector<std::pair<Ti::Vertex_handle, Point_3>> moves;
+    for (std::size_t j = 0; j < k; ++j) {
+      moves.emplace_back(h[7 * j], far[j]);
+      now[7 * j] = far[j];
+    }
+    EXPECT_EQ(t.move_points(moves.begin(), moves.end()), k);
+    const Ti::Motion_statistics& ms = t.motion_statistics();
+    EXPECT_EQ(ms.moved, k);
+    EXPECT_FALSE(ms.rebuilt);
+    EXPECT_EQ(ms.one_by_one, k);
+    ASSERT_TRUE(valid(t));
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(h[i]->info(), int(i));
+      ASSERT_EQ(h[i]->point(), now[i]);
+    }
+    EXPECT_TRUE(same_as_oracle(canonical_form(t, Point_ids<>(points_by_info(t, n))), oracle_of(now, unit_cube)));
+  }
+}
+
 // The range names vertices by handle: one of another triangulation is an error (nothing
 // changes), and a vertex named twice goes to its last target and is counted once.
 TEST(Move, BulkRejectsForeignHandlesAndTakesTheLastTarget) {

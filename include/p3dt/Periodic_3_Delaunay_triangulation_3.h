@@ -417,7 +417,8 @@ public:
   /// Delaunay are flipped (Lawson's flips with the exact predicates); the vertices moved back
   /// then advance in rounds of flips, and those left go one by one through move_point(). When
   /// the flips get stuck or would be too many, the triangulation of the new points is rebuilt
-  /// instead, still keeping the vertex objects. In the covering every vertex goes through
+  /// instead, still keeping the vertex objects (or, when fewer than one vertex in 16 moved,
+  /// everything is put back and the movers go through move_point()). In the covering every vertex goes through
   /// move_point(). Vertex handles and their info survive; cell handles may not. Two new points
   /// that coincide merge as in move_point (the later one is removed). Returns the number of
   /// vertices that were not updated by the flips (moved one by one, or all moved vertices
@@ -434,7 +435,7 @@ public:
     size_type unstuck = 0;     ///< of those, held back to free the flips where they got stuck
     size_type flips_23 = 0, flips_32 = 0;
     bool rebuilt = false;      ///< the triangulation of the new points was built from scratch
-    bool undone = false;       ///< the flips were undone, every vertex moved by move_point()
+    bool undone = false;       ///< the update in place was undone, every mover moved by move_point()
   };
   const Motion_statistics& motion_statistics() const { return motion_statistics_; }
 

@@ -362,7 +362,8 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_one_by_one(std::vector<
 //  5. the vertices moved back at 3 advance towards their new points in rounds, each followed by
 //     its flips; those that do not arrive go through move_point(), one by one.
 // When the flips get stuck, or there are more bad facets than vertices (a rebuild is cheaper
-// then), rebuild_keeping_vertices() takes over. An exception in 2-4 (memory, an exact
+// then), rebuild_keeping_vertices() takes over, unless fewer than one vertex in 16 moved: then
+// everything is put back and those move one by one. An exception in 2-4 (memory, an exact
 // predicate) puts every cell and point back before it propagates; each move of 5 is a
 // move_point(). In the covering (rare: few points), or when an offset would leave the packable
 // range, every vertex goes through move_point().
@@ -767,7 +768,10 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       motion_statistics_.flips_23 = size_type(flips_.statistics().flips_23);
       motion_statistics_.flips_32 = size_type(flips_.statistics().flips_32);
       if (!flipped) {
-        if (rebuild_keeping_vertices(verts, new_point)) { // resets the scratch numbers
+        // A rebuild costs a few microseconds per point, a move_point() about ten times an
+        // insertion: with few movers (a particle or two jumping far in a small set) the
+        // one-by-one moves are cheaper.
+        if (motion_statistics_.moved * 16 > nv && rebuild_keeping_vertices(verts, new_point)) { // resets the scratch numbers
           flips_.forget();                                 // the cells were discarded
           motion_statistics_.rebuilt = true;
           return motion_statistics_.moved;

@@ -50,3 +50,11 @@ add_test(NAME example_voronoi_volumes_fcc
   COMMAND voronoi_volumes --fcc 3 --box 3 --out ${CMAKE_CURRENT_BINARY_DIR}/voronoi_volumes_fcc.txt)
 add_test(NAME example_voronoi_volumes_random
   COMMAND voronoi_volumes --points 2000 --out ${CMAKE_CURRENT_BINARY_DIR}/voronoi_volumes_random.txt)
+# Options are checked before any work: an unknown one or a number out of range is an error
+# that names it (the programs exit with status 2).
+add_test(NAME example_options_unknown COMMAND voronoi_volumes --txt particles.txt)
+set_tests_properties(example_options_unknown PROPERTIES PASS_REGULAR_EXPRESSION "unknown argument '--txt'")
+add_test(NAME example_options_range COMMAND dtfe_density --grid 0)
+set_tests_properties(example_options_range PROPERTIES PASS_REGULAR_EXPRESSION "option --grid must lie in \\[1, 4096\\], got 0")
+add_test(NAME example_options_count COMMAND voronoi_volumes --points -1)
+set_tests_properties(example_options_count PROPERTIES PASS_REGULAR_EXPRESSION "option --points must lie in \\[1, 1000000000\\], got -1")

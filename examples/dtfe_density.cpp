@@ -19,6 +19,7 @@
 // It prints the checks (Σ Voronoi volumes = L^3, Σ contiguous volumes = 4 L^3, grid mass =
 // total mass) and exits with status 1 if one fails; `--self-test` instead writes a small set in
 // every input format, reads each back and compares.
+#include "options.h"
 #include "particle_io.h"
 #include "zeldovich.h"
 #ifdef P3DT_EXAMPLES_HAVE_PNG
@@ -38,6 +39,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <set>
+#include <memory>
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
@@ -226,11 +230,35 @@ int self_test() {
   std::cout << "  hdf5                    not built (HDF5 not found at configure time)\n";
 #endif
   // Errors name the problem.
-  try {
-    ex::read_gadget((dir / "p.txt").string());
-    ok = false;
-  } catch (const std::runtime_error& e) {
-    std::cout << "  refuses a text file as Gadget: " << e.what() << '\n';
+  const auto refuses = [&](const std::string& what, const std::function<void()>& read, const std::string& expected) {
+    try {
+      read();
+      ok = false;
+      std::cout << "  accepts " << what << ": FAILED\n";
+    } catch (const std::runtime_error& e) {
+      const bool named = std::string(e.what()).find(expected) != std::string::npos;
+      ok &= named;
+      std::cout << "  refuses " << what << ": " << e.what() << (named ? "" : "  FAILED (expected '" + expected + "')") << '\n';
+    }
+  };
+  const auto write = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return (dir / name).string();
+  };
+  refuses("a text file as Gadget", [&] { ex::read_gadget((dir / "p.txt").string()); }, "not a Gadget-2 snapshot");
+  refuses("a word for a coordinate", [&] { ex::read_text(write("word.txt", "0 0 0\nabc 0.5 0.5\n"), 1); }, "line 2: 'abc' is not a number");
+  refuses("a NaN coordinate", [&] { ex::read_text(write("nan.txt", "0.5 nan 0.5\n"), 1); }, "non-finite");
+  refuses("a coordinate out of range", [&] { ex::read_text(write("big.txt", "1e999 0.5 0.5\n"), 1); }, "non-finite or out-of-range");
+  {
+    // The format-2 file with its POS block twice; and a record announcing 4 GB in a tiny file.
+    std::ifstream in(dir / "gadget2", std::ios::binary);
+    const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t pos_part = 16 + 8 + 12 * p.position.size(); // its label and POS records
+    refuses("a second POS block", [&] { ex::read_gadget(write("twice", good + good.substr(good.size() - pos_part))); }, "two POS blocks");
+    std::string huge = good.substr(0, good.size() - pos_part + 16);
+    const std::uint32_t n = 0xFFFFFFF0u;
+    huge.append(reinterpret_cast<const char*>(&n), 4).append(64, '\0');
+    refuses("a record longer than the file", [&] { ex::read_gadget(write("huge", huge)); }, "truncated record");
   }
   std::cout << (ok ? "all readers ok\n" : "a reader FAILED\n");
   return ok ? 0 : 1;
@@ -239,49 +267,54 @@ int self_test() {
 } // namespace
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--no-vtu" || a == "--self-test" || a == "--help") opt[a] = "1";
-    else if (a.rfind("--", 0) == 0 && i + 1 < argc) opt[a] = argv[++i];
-    else {
-      std::cerr << "unexpected argument '" << a << "' (see the comment at the top of dtfe_density.cpp)\n";
-      return 2;
-    }
+  std::unique_ptr<ex::Options> parsed;
+  try {
+    parsed = std::make_unique<ex::Options>(
+        argc, argv,
+        std::set<std::string>{"--gadget", "--type", "--hdf5", "--text", "--raw64", "--raw32", "--particles", "--box",
+                              "--redshift", "--seed", "--grid", "--pixels", "--out"},
+        std::set<std::string>{"--no-vtu", "--self-test", "--help"});
+  } catch (const std::exception& e) {
+    std::cerr << "dtfe_density: " << e.what() << '\n';
+    return 2;
   }
-  if (opt.count("--help")) {
+  const ex::Options& opt = *parsed;
+  if (opt.has("--help")) {
     std::cout << "dtfe_density [--gadget F [--type T] | --hdf5 F | --text F --box L | --raw64 F --box L | --raw32 F --box L]\n"
                  "             [--particles N] [--box L] [--redshift Z] [--seed S] [--grid N] [--pixels P]\n"
                  "             [--out PREFIX] [--no-vtu] [--self-test]\n";
     return 0;
   }
-  if (opt.count("--self-test")) return self_test();
-  const auto number = [&](const std::string& key, double fallback) {
-    return opt.count(key) ? std::stod(opt[key]) : fallback;
-  };
+  if (opt.has("--self-test")) return self_test();
   try {
+    // Every option is checked before any work.
+    const double box_option = opt.number("--box", 0, 1e-300, 1e300);
+    const int type = int(opt.integer("--type", -1, -1, 5));
+    const long long particles = opt.integer("--particles", 64, 1, 1024);
+    const double redshift = opt.number("--redshift", 0, 0, 1e4);
+    const long long seed = opt.integer("--seed", 1, 0, 4294967295LL);
+    const int grid_n = int(opt.integer("--grid", 64, 1, 4096)), pixels = int(opt.integer("--pixels", 512, 1, 16384));
+    const std::string prefix = opt.text("--out", "dtfe_density");
     Stopwatch total;
     ex::Particles in;
-    const double box_option = number("--box", 0);
-    if (opt.count("--gadget")) in = ex::read_gadget(opt["--gadget"], int(number("--type", -1)));
+    if (opt.has("--gadget")) in = ex::read_gadget(opt.text("--gadget"), type);
 #ifdef P3DT_EXAMPLES_HAVE_HDF5
-    else if (opt.count("--hdf5")) in = ex::read_hdf5(opt["--hdf5"]);
+    else if (opt.has("--hdf5")) in = ex::read_hdf5(opt.text("--hdf5"));
 #else
-    else if (opt.count("--hdf5")) throw std::runtime_error("this build has no HDF5 support");
+    else if (opt.has("--hdf5")) throw std::runtime_error("this build has no HDF5 support");
 #endif
-    else if (opt.count("--text") || opt.count("--raw64") || opt.count("--raw32")) {
+    else if (opt.has("--text") || opt.has("--raw64") || opt.has("--raw32")) {
       if (!(box_option > 0)) throw std::runtime_error("--text/--raw64/--raw32 need --box L");
-      in = opt.count("--text") ? ex::read_text(opt["--text"], box_option)
-                               : ex::read_raw(opt.count("--raw64") ? opt["--raw64"] : opt["--raw32"], box_option,
-                                              opt.count("--raw64") ? 8 : 4);
+      in = opt.has("--text") ? ex::read_text(opt.text("--text"), box_option)
+                             : ex::read_raw(opt.has("--raw64") ? opt.text("--raw64") : opt.text("--raw32"), box_option,
+                                            opt.has("--raw64") ? 8 : 4);
     } else {
-      in = ex::zeldovich_particles(std::size_t(number("--particles", 64)), box_option > 0 ? box_option : 100.0,
-                                   number("--redshift", 0), std::uint32_t(number("--seed", 1)));
+      in = ex::zeldovich_particles(std::size_t(particles), box_option > 0 ? box_option : 100.0, redshift,
+                                   std::uint32_t(seed));
     }
-    const std::string prefix = opt.count("--out") ? opt["--out"] : "dtfe_density";
-    const int grid_n = int(number("--grid", 64)), pixels = int(number("--pixels", 512));
     const double L = in.box, box_volume = L * L * L;
     const std::size_t n = in.position.size();
+    if (n == 0) throw std::runtime_error("no particles in the input");
     std::cout << "dtfe_density: " << in.description << '\n';
 
     std::vector<std::pair<Point, std::size_t>> pts;
@@ -347,7 +380,7 @@ int main(int argc, char** argv) {
               << prefix << "_slice.png, " << std::setprecision(3) << clock.seconds() << " s\n";
 #endif
 
-    if (!opt.count("--no-vtu")) {
+    if (!opt.has("--no-vtu")) {
       clock = Stopwatch();
       p3dt::Periodic_vtk_grid mesh = p3dt::delaunay_vtk_grid(t);
       mesh.add_vertex_data_to_points("density", rho);

@@ -9,9 +9,11 @@
 #ifndef P3DT_EXAMPLES_PARTICLE_IO_H
 #define P3DT_EXAMPLES_PARTICLE_IO_H
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -63,6 +65,9 @@ class Record_reader {
 public:
   Record_reader(const std::string& file) : file_(file), in_(file, std::ios::binary) {
     if (!in_) fail(file, "cannot open it");
+    in_.seekg(0, std::ios::end);
+    size_ = std::uint64_t(in_.tellg());
+    in_.seekg(0);
     std::uint32_t first;
     if (!in_.read(reinterpret_cast<char*>(&first), 4)) fail(file, "empty file");
     in_.seekg(0);
@@ -78,6 +83,8 @@ public:
     std::uint32_t n, m;
     if (!in_.read(reinterpret_cast<char*>(&n), 4)) return false;
     if (swap_) n = swap32(n);
+    // A corrupt length is caught before anything is allocated for it.
+    if (std::uint64_t(in_.tellg()) + n + 4 > size_) fail(file_, "truncated record (" + std::to_string(n) + " bytes announced)");
     data.resize(n);
     if (!in_.read(data.data(), n) || !in_.read(reinterpret_cast<char*>(&m), 4)) fail(file_, "truncated record");
     if (swap_) m = swap32(m);
@@ -115,6 +122,7 @@ public:
 private:
   std::string file_;
   std::ifstream in_;
+  std::uint64_t size_ = 0;
   bool swap_ = false;
   int format_ = 1;
 };
@@ -153,11 +161,16 @@ inline Particles read_gadget(const std::string& file, int type = -1) {
   std::vector<char> block;
   bool have_pos = false;
   std::vector<double> block_mass; // per particle of the MASS block
+  std::vector<std::string> seen;
   for (int index = 0;; ++index) {
     const std::string label = r.next_block(block);
     if (label.empty()) break;
     // Format 1 has no labels: the order is POS, VEL, ID, MASS.
     const std::string name = r.format() == 2 ? label : index == 0 ? "POS" : index == 1 ? "VEL" : index == 2 ? "ID" : index == 3 ? "MASS" : "";
+    if (name == "POS" || name == "VEL" || name == "MASS") {
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) fail(file, "two " + name + " blocks");
+      seen.push_back(name);
+    }
     if (name == "POS" || name == "VEL") {
       const std::size_t width = block.size() == 12 * total ? 4 : block.size() == 24 * total ? 8 : 0;
       if (width == 0) fail(file, name + " block of " + std::to_string(block.size()) + " bytes for " + std::to_string(total) + " particles");
@@ -189,6 +202,7 @@ inline Particles read_gadget(const std::string& file, int type = -1) {
         if (m >= block_mass.size()) fail(file, "type " + std::to_string(t) + " has no mass in the header and no MASS block");
         mi = block_mass[m++];
       }
+      if (!(mi > 0) || !std::isfinite(mi)) fail(file, "a particle of type " + std::to_string(t) + " has mass " + std::to_string(mi));
       if (keep(t)) p.mass.push_back(mi);
     }
   for (double mi : p.mass) equal &= mi == p.mass.front();
@@ -236,11 +250,16 @@ inline Particles read_hdf5(const std::string& file) {
   std::vector<double> box(std::size_t(count > 0 ? count : 1));
   if (H5Aread(a, H5T_NATIVE_DOUBLE, box.data()) < 0) fail(file, "cannot read Header/BoxSize");
   p.box = box[0]; // a scalar, or three equal edges
+  for (double b : box)
+    if (b != p.box) fail(file, "Header/BoxSize has unequal edges (only cubic boxes are read)");
   H5Sclose(as);
   H5Aclose(a);
   H5Gclose(h);
   H5Fclose(f);
-  if (!(p.box > 0)) fail(file, "box size " + std::to_string(p.box));
+  if (!(p.box > 0) || !std::isfinite(p.box)) fail(file, "box size " + std::to_string(p.box));
+  for (const auto& x : p.position)
+    for (double c : x)
+      if (!std::isfinite(c)) fail(file, "a non-finite coordinate");
   wrap_all(p);
   p.description = "HDF5 PartType1, box " + std::to_string(p.box) + ", " + std::to_string(p.position.size()) + " particles";
   return p;
@@ -260,11 +279,19 @@ inline Particles read_text(const std::string& file, double box) {
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     std::istringstream s(line);
+    std::string field[3];
+    if (!(s >> field[0])) continue; // blank line
+    if (!(s >> field[1] >> field[2])) fail(file, "line " + std::to_string(n) + " has fewer than three fields");
     std::array<double, 3> x;
-    if (!(s >> x[0])) continue; // blank line
-    if (!(s >> x[1] >> x[2])) fail(file, "line " + std::to_string(n) + " has fewer than three numbers");
-    for (double c : x)
-      if (!std::isfinite(c)) fail(file, "line " + std::to_string(n) + " has a non-finite coordinate");
+    for (int a = 0; a < 3; ++a) {
+      // strtod reads nan, inf and out-of-range values, which are then refused by name.
+      char* end = nullptr;
+      x[std::size_t(a)] = std::strtod(field[a].c_str(), &end);
+      if (end == field[a].c_str() || *end != '\0')
+        fail(file, "line " + std::to_string(n) + ": '" + field[a] + "' is not a number");
+      if (!std::isfinite(x[std::size_t(a)]))
+        fail(file, "line " + std::to_string(n) + " has a non-finite or out-of-range coordinate '" + field[a] + "'");
+    }
     p.position.push_back(x);
   }
   wrap_all(p);

@@ -14,6 +14,7 @@
 // the Delaunay edges. A duplicate particle gets the row of the particle it coincides with.
 // The program prints the checks (Σ volumes = L^3, Σ contiguous volumes = 4 L^3) and a
 // histogram of face counts, and exits with status 1 if a check fails.
+#include "options.h"
 #include "particle_io.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -42,25 +43,27 @@ using Point = T::Point;
 namespace ex = p3dt_examples;
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> opt;
-  for (int i = 1; i + 1 < argc; i += 2) opt[argv[i]] = argv[i + 1];
-  if (argc % 2 == 0) {
-    std::cerr << "usage: voronoi_volumes [--text F | --raw64 F | --raw32 F] [--box L] [--fcc K] [--points N]"
-                 " [--seed S] [--out FILE]\n";
-    return 2;
-  }
-  const auto number = [&](const std::string& key, double fallback) {
-    return opt.count(key) ? std::stod(opt[key]) : fallback;
-  };
   try {
+    const ex::Options opt(argc, argv, {"--text", "--raw64", "--raw32", "--box", "--fcc", "--points", "--seed", "--out"},
+                          {"--help"});
+    if (opt.has("--help")) {
+      std::cout << "voronoi_volumes [--text F | --raw64 F | --raw32 F] [--box L] [--fcc K] [--points N]"
+                   " [--seed S] [--out FILE]\n";
+      return 0;
+    }
+    // Every option is checked before any work.
+    const double box = opt.number("--box", 1.0, 1e-300, 1e300);
+    const long long fcc = opt.integer("--fcc", 4, 1, 1000);
+    const long long points = opt.integer("--points", 10000, 1, 1000000000);
+    const long long seed = opt.integer("--seed", 1, 0, 4294967295LL);
     const auto start = std::chrono::steady_clock::now();
     ex::Particles in;
-    in.box = number("--box", 1.0);
-    if (opt.count("--text")) in = ex::read_text(opt["--text"], in.box);
-    else if (opt.count("--raw64")) in = ex::read_raw(opt["--raw64"], in.box, 8);
-    else if (opt.count("--raw32")) in = ex::read_raw(opt["--raw32"], in.box, 4);
-    else if (opt.count("--fcc")) {
-      const int k = int(number("--fcc", 4));
+    in.box = box;
+    if (opt.has("--text")) in = ex::read_text(opt.text("--text"), in.box);
+    else if (opt.has("--raw64")) in = ex::read_raw(opt.text("--raw64"), in.box, 8);
+    else if (opt.has("--raw32")) in = ex::read_raw(opt.text("--raw32"), in.box, 4);
+    else if (opt.has("--fcc")) {
+      const int k = int(fcc);
       const double s = in.box / k;
       const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
       for (int i = 0; i < k; ++i)
@@ -69,15 +72,16 @@ int main(int argc, char** argv) {
             for (const auto& b : basis) in.position.push_back({(i + b[0]) * s, (j + b[1]) * s, (l + b[2]) * s});
       in.description = "fcc crystal, " + std::to_string(in.position.size()) + " atoms";
     } else {
-      std::mt19937 rng(std::uint32_t(number("--seed", 1)));
+      std::mt19937 rng{std::uint32_t(seed)};
       std::uniform_real_distribution<double> u(0, in.box);
-      for (std::size_t i = 0; i < std::size_t(number("--points", 10000)); ++i) in.position.push_back({u(rng), u(rng), u(rng)});
+      for (long long i = 0; i < points; ++i) in.position.push_back({u(rng), u(rng), u(rng)});
       for (auto& x : in.position)
         for (double& c : x) c = ex::wrap(c, in.box);
       in.description = "uniform random, " + std::to_string(in.position.size()) + " points";
     }
     const double L = in.box, box_volume = L * L * L;
     const std::size_t n = in.position.size();
+    if (n == 0) throw std::runtime_error("no particles in the input");
     std::cout << "voronoi_volumes: " << in.description << ", box " << L << '\n';
 
     std::vector<std::pair<Point, std::size_t>> pts;
@@ -103,7 +107,7 @@ int main(int argc, char** argv) {
       row[i] = t.original(hint->vertex(li))->info();
     }
 
-    const std::string out = opt.count("--out") ? opt["--out"] : "voronoi_volumes.txt";
+    const std::string out = opt.text("--out", "voronoi_volumes.txt");
     std::ofstream f(out);
     f << "# index x y z voronoi_volume voronoi_faces delaunay_neighbours contiguous_volume\n"
       << std::setprecision(17);

@@ -134,6 +134,7 @@ TEST(Cuboid, TraitsAcceptBoxesAndRejectBadOnes) {
   rejected(0, 0, 0, 1, 1, 0, "positive edge length");
   rejected(0, 0, 0, 1, 1, std::numeric_limits<double>::infinity(), "finite");
   rejected(0, 0, 0.1, 1, 1, 1.1, "not exactly representable");     // 1.1 - 0.1 is not exact
+  rejected(-1e308, 0, 0, 1e308, 1, 1, "overflows");                 // finite bounds, max - min = inf
   rejected(0, 0, 0, 1, 1, 1000, "too elongated");                  // 2001 x 2001 x 3 copies
   // The traits keep their domain when a new one is rejected.
   Gt gt(box_1_3_7.iso());

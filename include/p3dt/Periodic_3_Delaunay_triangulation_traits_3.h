@@ -56,6 +56,8 @@ public:
         throw std::invalid_argument(describe("p3dt: the domain must have finite bounds and a "
                                              "positive edge length",
                                              domain));
+      if (!CGAL::is_finite(CGAL::to_double(c[a])))
+        throw std::invalid_argument(describe("p3dt: the domain's edge length max - min overflows", domain));
     }
     // The period must be exactly max − min, or the translations p + k·c would not map the
     // domain's faces onto each other exactly.

@@ -244,12 +244,13 @@ private:
   // The links of the cells as they were at start(), once every record is put back. An old link
   // (y, k) <-> (z, m) that changed was first changed by a flip that rebuilt y or z, recorded
   // just before with the other as its neighbour: so the record of one side holds the link. The
-  // record of the other side may hold a cell that a flip linked there before it was recorded:
-  // a created cell (still carrying the recorded bit, which the old words lack) or an old cell
-  // that holds the facet's three vertices only if it is the old neighbour itself, since the
-  // old triangulation is a simplicial complex (a triple of vertices spans at most one facet).
-  // So each recorded cell sets the link back on the side of each neighbour that is such a
-  // cell; the other neighbours' records set theirs.
+  // record of the other side may hold a stray neighbour, a cell that a flip linked there before
+  // the cell was recorded: either a created cell (it still carries the recorded bit, which the
+  // old words lack) or an old cell, which holds the facet's three vertices only if it is the
+  // old neighbour itself (the old triangulation is a simplicial complex: a triple of vertices
+  // spans at most one facet). So each recorded cell y sets the link back to y on each
+  // neighbour that is old and holds the facet; a stray neighbour is skipped, and the record
+  // of y's true neighbour sets y's link.
   void mend_links() noexcept {
     for (const Record& r : journal_) {
       const Cell_handle y = r.cell;

@@ -57,4 +57,4 @@ set_tests_properties(example_options_unknown PROPERTIES PASS_REGULAR_EXPRESSION 
 add_test(NAME example_options_range COMMAND dtfe_density --grid 0)
 set_tests_properties(example_options_range PROPERTIES PASS_REGULAR_EXPRESSION "option --grid must lie in \\[1, 4096\\], got 0")
 add_test(NAME example_options_count COMMAND voronoi_volumes --points -1)
-set_tests_properties(example_options_count PROPERTIES PASS_REGULAR_EXPRESSION "option --points must lie in \\[1, 1000000000\\], got -1")
+set_tests_properties(example_options_count PROPERTIES PASS_REGULAR_EXPRESSION "option --points must lie in \\[1, 1e\\+09\\], got -1")

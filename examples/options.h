@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -55,13 +56,9 @@ public:
 
 private:
   static std::string shown(double x) {
-    std::string s = std::to_string(x);
-    while (s.find('.') != std::string::npos && (s.back() == '0' || s.back() == '.')) {
-      const bool dot = s.back() == '.';
-      s.pop_back();
-      if (dot) break;
-    }
-    return s;
+    std::ostringstream s;
+    s << x; // 6 significant digits: 4096, 1e+09, 1e-300
+    return s.str();
   }
   std::map<std::string, std::string> value_;
 };

@@ -40,8 +40,6 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
-#include <set>
-#include <memory>
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
@@ -267,26 +265,18 @@ int self_test() {
 } // namespace
 
 int main(int argc, char** argv) {
-  std::unique_ptr<ex::Options> parsed;
   try {
-    parsed = std::make_unique<ex::Options>(
-        argc, argv,
-        std::set<std::string>{"--gadget", "--type", "--hdf5", "--text", "--raw64", "--raw32", "--particles", "--box",
-                              "--redshift", "--seed", "--grid", "--pixels", "--out"},
-        std::set<std::string>{"--no-vtu", "--self-test", "--help"});
-  } catch (const std::exception& e) {
-    std::cerr << "dtfe_density: " << e.what() << '\n';
-    return 2;
-  }
-  const ex::Options& opt = *parsed;
-  if (opt.has("--help")) {
-    std::cout << "dtfe_density [--gadget F [--type T] | --hdf5 F | --text F --box L | --raw64 F --box L | --raw32 F --box L]\n"
-                 "             [--particles N] [--box L] [--redshift Z] [--seed S] [--grid N] [--pixels P]\n"
-                 "             [--out PREFIX] [--no-vtu] [--self-test]\n";
-    return 0;
-  }
-  if (opt.has("--self-test")) return self_test();
-  try {
+    const ex::Options opt(argc, argv,
+                          {"--gadget", "--type", "--hdf5", "--text", "--raw64", "--raw32", "--particles", "--box",
+                           "--redshift", "--seed", "--grid", "--pixels", "--out"},
+                          {"--no-vtu", "--self-test", "--help"});
+    if (opt.has("--help")) {
+      std::cout << "dtfe_density [--gadget F [--type T] | --hdf5 F | --text F --box L | --raw64 F --box L | --raw32 F --box L]\n"
+                   "             [--particles N] [--box L] [--redshift Z] [--seed S] [--grid N] [--pixels P]\n"
+                   "             [--out PREFIX] [--no-vtu] [--self-test]\n";
+      return 0;
+    }
+    if (opt.has("--self-test")) return self_test();
     // Every option is checked before any work.
     const double box_option = opt.number("--box", 0, 1e-300, 1e300);
     const int type = int(opt.integer("--type", -1, -1, 5));

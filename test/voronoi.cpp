@@ -331,19 +331,15 @@ TEST(Voronoi, ProgressIsReportedAndCancels) {
   EXPECT_TRUE(t.is_valid()); // the triangulation is untouched
 }
 
-
 // With an exact kernel the exact volumes are those of the points themselves: a coordinate or
 // a domain edge that is not a double (1/3) is refused rather than rounded; doubles (dyadic
 // here) give the exact volumes, which sum to the box volume.
 TEST(Voronoi, ExactVolumesRefuseCoordinatesThatAreNotDoubles) {
   using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
   using Gt_e = p3dt::Periodic_3_Delaunay_triangulation_traits_3<Epeck>;
-  using Vb_e = CGAL::Triangulation_vertex_base_with_info_3<
-      std::size_t, Gt_e, CGAL::Triangulation_vertex_base_3<Gt_e, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
-  using Cb_e = CGAL::Triangulation_cell_base_3<Gt_e, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
-  using T_e = p3dt::Periodic_3_Delaunay_triangulation_3<Gt_e, CGAL::Triangulation_data_structure_3<Vb_e, Cb_e>>;
+  using T_e = Indexed_triangulation<Gt_e>;
   const std::vector<Point_3> pts = random_dyadic_points(200, unit_cube, 25);
-  for (const Epeck::FT c : {Epeck::FT(1), Epeck::FT(1) / 3}) {
+  for (const Epeck::FT& c : {Epeck::FT(1), Epeck::FT(1) / 3}) {
     T_e t(Gt_e::Iso_cuboid_3(Epeck::Point_3(0, 0, 0), Epeck::Point_3(c, c, 2 * c)));
     std::vector<std::pair<Epeck::Point_3, std::size_t>> in;
     for (std::size_t i = 0; i < pts.size(); ++i)

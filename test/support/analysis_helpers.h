@@ -14,12 +14,15 @@
 
 namespace p3dt_test {
 
-using Index_vb = CGAL::Triangulation_vertex_base_with_info_3<
-    std::size_t, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
-using Index_cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
-using Index_tds = CGAL::Triangulation_data_structure_3<Index_vb, Index_cb>;
-/// A triangulation whose vertices remember their input index (`info()`).
-using T_index = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, Index_tds>;
+/// A triangulation with traits G whose vertices remember their input index (`info()`).
+template <class G>
+using Indexed_triangulation = p3dt::Periodic_3_Delaunay_triangulation_3<
+    G, CGAL::Triangulation_data_structure_3<
+           CGAL::Triangulation_vertex_base_with_info_3<
+               std::size_t, G, CGAL::Triangulation_vertex_base_3<G, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>,
+           CGAL::Triangulation_cell_base_3<G, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>>>;
+/// The same with the tests' traits.
+using T_index = Indexed_triangulation<Gt>;
 
 /// The triangulation of pts, each vertex carrying the index of its point.
 inline void triangulate_indexed(T_index& t, const std::vector<Point_3>& pts) {

@@ -84,24 +84,31 @@ public:
     const Cell_handle n = c->neighbor(i);
     const int mi = n->index(c);
     const Point& q = n->vertex(mi)->point();
+    const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(), &p2 = c->vertex(2)->point(),
+                &p3 = c->vertex(3)->point();
     const bool flat = ((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0;
-    if (flat) { // both cells inside the domain: a floating-point filter first
-      const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(), &p2 = c->vertex(2)->point(),
-                  &p3 = c->vertex(3)->point();
-      if constexpr (std::is_same<typename Tr::FT, double>::value) {
-        const int s = filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
-        if (s != 0) return s < 0;
+    const Offset kq = flat ? Offset() : tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
+    const std::array<Offset, 4> k = flat ? std::array<Offset, 4>{}
+                                         : std::array<Offset, 4>{tr.get_offset(c, 0), tr.get_offset(c, 1),
+                                                                 tr.get_offset(c, 2), tr.get_offset(c, 3)};
+    // A floating-point filter first: on the points themselves when both cells lie inside the
+    // domain, else on the lifted differences.
+    if constexpr (std::is_same<typename Tr::FT, double>::value) {
+      int s;
+      if (flat) {
+        s = filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
       } else {
-        const CGAL::Oriented_side s =
-            typename Tr::Geom_traits::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
-        if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_NEGATIVE_SIDE;
+        Flat_cell_filter filter(pred.edge_lengths());
+        filter.set(std::array<const Point*, 4>{&p0, &p1, &p2, &p3}, k);
+        s = filter.side_of_oriented_sphere(q, kq);
       }
+      if (s != 0) return s < 0;
+    } else if (flat) {
+      const CGAL::Oriented_side s =
+          typename Tr::Geom_traits::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
+      if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_NEGATIVE_SIDE;
     }
-    const Offset kq = tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
-    return pred.side_of_oriented_sphere_perturbed(c->vertex(0)->point(), tr.get_offset(c, 0),
-                                                  c->vertex(1)->point(), tr.get_offset(c, 1),
-                                                  c->vertex(2)->point(), tr.get_offset(c, 2),
-                                                  c->vertex(3)->point(), tr.get_offset(c, 3), q, kq) ==
+    return pred.side_of_oriented_sphere_perturbed(p0, k[0], p1, k[1], p2, k[2], p3, k[3], q, kq) ==
            CGAL::ON_NEGATIVE_SIDE;
   }
 

@@ -491,18 +491,21 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::walk(const Point& q, Offset& kq, 
   for (;;) {
     internal::prefetch_neighbours(c); // the next cell is one of them
     std::array<const Point*, 4> p;
+    for (int i = 0; i < 4; ++i) p[std::size_t(i)] = &c->vertex(i)->point();
+    // All lifts zero (an interior cell of the 1-sheeted torus): the kernel's filtered
+    // predicate on the points themselves. In 1 sheet a zero offset word says so without
+    // unpacking the offsets.
     std::array<Offset, 4> k;
-    for (int i = 0; i < 4; ++i) {
-      p[std::size_t(i)] = &c->vertex(i)->point();
-      k[std::size_t(i)] = get_offset(c, i);
+    bool flat = kq.is_null() && covering_.copies() == 1 &&
+                (c->offset_word() & internal::cell_offsets_field()) == 0;
+    if (!flat) {
+      for (int i = 0; i < 4; ++i) k[std::size_t(i)] = get_offset(c, i);
+      flat = kq.is_null() && k[0].is_null() && k[1].is_null() && k[2].is_null() && k[3].is_null();
     }
     rnd = rnd * 1103515245u + 12345u;
     const int i0 = int(rnd >> 16) & 3;
     int zeros = 0, zero_at[4] = {-1, -1, -1, -1};
     bool moved = false;
-    // All lifts zero (an interior cell of the 1-sheeted torus): the kernel's filtered
-    // predicate on the points themselves.
-    const bool flat = kq.is_null() && k[0].is_null() && k[1].is_null() && k[2].is_null() && k[3].is_null();
     for (int t = 0; t < 4; ++t) {
       const int i = (i0 + t) & 3;
       if (i == came_from) continue;
@@ -551,17 +554,25 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::in_conflict(Cell_handle c, c
   const auto& pred = gt_.lifted_predicates();
   const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(),
               &p2 = c->vertex(2)->point(), &p3 = c->vertex(3)->point();
-  if (kq.is_null() && covering_.copies() == 1 &&
-      (c->offset_word() & internal::cell_offsets_field()) == 0) {
-    // All five lifts are zero: a floating-point filter on the points themselves (doubles), or
-    // the kernel's filtered predicate.
-    if constexpr (std::is_same<FT, double>::value) {
-      const int s = internal::filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
-      if (s != 0) return s > 0;
+  const bool flat = kq.is_null() && covering_.copies() == 1 &&
+                    (c->offset_word() & internal::cell_offsets_field()) == 0;
+  if constexpr (std::is_same<FT, double>::value) {
+    // All five lifts zero: a floating-point filter on the points themselves; else the same
+    // filter on the lifted differences (a cell across the domain's faces, or the query lifted
+    // into a neighbouring period).
+    int s;
+    if (flat) {
+      s = internal::filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
     } else {
-      const CGAL::Oriented_side s = typename Gt::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
-      if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_POSITIVE_SIDE;
+      internal::Flat_cell_filter filter(pred.edge_lengths());
+      filter.set(std::array<const Point*, 4>{&p0, &p1, &p2, &p3},
+                 std::array<Offset, 4>{get_offset(c, 0), get_offset(c, 1), get_offset(c, 2), get_offset(c, 3)});
+      s = filter.side_of_oriented_sphere(q, kq);
     }
+    if (s != 0) return s > 0;
+  } else if (flat) { // the kernel's filtered predicate
+    const CGAL::Oriented_side s = typename Gt::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
+    if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_POSITIVE_SIDE;
   }
   return pred.side_of_oriented_sphere_perturbed(p0, get_offset(c, 0), p1, get_offset(c, 1), p2,
                                                 get_offset(c, 2), p3, get_offset(c, 3), q,

@@ -125,14 +125,15 @@ TEST(DrainingSequence, RangeInsertionAcrossBlocksKeepsPointsAndInfos) {
   }
 }
 
-// A range whose first scaffold_removal_after points do not make a simplicial complex without
-// the dummies starts over in the covering from its first point, reading the sorted copy (points
-// and infos) again; every point still ends with its own info. (A block holds more points than
+// A range that does not make a simplicial complex without the dummies even when all its points
+// are in (a cluster past the cube's first removal, after 64 points per dummy) starts over in the
+// covering from its first point, reading the sorted copy (points and infos) again; every point
+// still ends with its own info. (A block holds more points than
 // the scaffold takes, so this cannot catch a block freed too early; insert_range frees none
 // while the scaffold is up.)
 TEST(DrainingSequence, StartOverAfterTheScaffoldReadsTheCopyAgain) {
   std::vector<Point_3> pts =
-      dyadic_cluster(p3dt::internal::scaffold_removal_after + 900, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 9);
+      dyadic_cluster(p3dt::internal::scaffold_points_per_dummy * 64 + 900, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 9);
   std::sort(pts.begin(), pts.end());
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   std::vector<std::pair<Point_3, std::size_t>> input;

@@ -287,7 +287,8 @@ TEST(ExceptionSafety, RangeInsertion) {
 
 // Range insertion into the empty triangulation, on the scaffold (internal/Scaffold_lattice.h):
 // until the dummies are out, a failure clears the triangulation, which was empty (unchanged).
-// Below scaffold_removal_after points they go out at the end, so every failure empties it.
+// Below scaffold_points_per_dummy points per dummy they go out at the end, so every failure
+// empties it.
 TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
   const std::vector<Point_3> pts = random_dyadic_points(p3dt::internal::scaffold_min_points + 36, unit_cube, 43);
   const Point_ids<> ids(pts);

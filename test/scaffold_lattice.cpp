@@ -1,9 +1,11 @@
 // The scaffold of range insertions into an empty triangulation (internal/Scaffold_lattice.h):
 //  * the dummy lattice is used only where it is exact (scaffold_coordinates());
 //  * whatever path the range takes — dummies out after the whole range or after its first
-//    scaffold_removal_after points, a start over in the covering (a cluster), range points on
-//    dummy points (a lattice containing the scaffold's), infos, a cancelled range, a cuboid —
-//    the result is the oracle's triangulation of the range's points, and no dummy is left.
+//    scaffold_points_per_dummy points per dummy, dummies that stay longer because the points in
+//    do not make a simplicial complex without them yet, a start over in the covering (a
+//    cluster), range points on dummy points (a lattice containing the scaffold's), infos, a
+//    cancelled range, a cuboid — the result is the oracle's triangulation of the range's
+//    points, and no dummy is left.
 
 #include "support/p3dt_helpers.h"
 
@@ -24,7 +26,8 @@ namespace {
 
 using namespace p3dt_test;
 using p3dt::internal::scaffold_min_points;
-using p3dt::internal::scaffold_removal_after;
+// The cube's scaffold has 64 dummies: they go out after this many points of a range.
+const std::size_t scaffold_removal_after = p3dt::internal::scaffold_points_per_dummy * 64;
 
 // Every vertex is one of pts (no dummy left), each point once.
 ::testing::AssertionResult holds_exactly(const T& t, const std::vector<Point_3>& pts) {
@@ -98,6 +101,42 @@ TEST(Scaffold, CuboidRangesMatchTheOracle) {
       EXPECT_TRUE(holds_exactly(t, pts));
       EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_delaunay(pts, b.a, b.c)));
     }
+}
+
+// A box flat like 4:4:1 has 16 times the cube's dummies and needs about as many more points
+// before the dummies can go (its short period is a quarter of the long ones). With the cube's
+// 4096 points the removal used to fail and the range started over in the covering (108 copies
+// of every point: 6 s for 5000 points, and a cell container 90 times too large ever after).
+// The range stays in 1 sheet: the cell container never held many more cells than the result.
+TEST(Scaffold, FlatBoxRangeStaysInOneSheet) {
+  const std::array<double, 3> a = {0, 0, 0}, c = {4, 4, 1};
+  const std::vector<Point_3> pts = random_dyadic_box_points(5000, a, c, 701u);
+  T t(Gt::Iso_cuboid_3(a[0], a[1], a[2], c[0], c[1], c[2]));
+  t.insert(pts.begin(), pts.end());
+  ASSERT_TRUE(valid(t));
+  EXPECT_TRUE(t.is_1_cover());
+  EXPECT_TRUE(holds_exactly(t, pts));
+  EXPECT_LT(t.tds().cells().capacity(), 2 * t.number_of_stored_cells());
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_delaunay(pts, a, c)));
+}
+
+// A dense cluster with a few uniform points around it: the first 4096 points of the (randomised)
+// insertion order hold about 50 of the uniform ones, too few for a simplicial complex without
+// the dummies, so the dummies left stay while more points come in, and go before the end. (This
+// range used to start over in the covering: a container of 770 000 cells for 203 000.)
+TEST(Scaffold, DummiesThatCannotGoYetStayLonger) {
+  std::vector<Point_3> pts = dyadic_cluster(30000, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 5);
+  const std::vector<Point_3> spread = random_dyadic_points(400, unit_cube, 6);
+  pts.insert(pts.end(), spread.begin(), spread.end());
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  T t(unit_cube.iso());
+  t.insert(pts.begin(), pts.end());
+  ASSERT_TRUE(valid(t));
+  EXPECT_TRUE(t.is_1_cover());
+  EXPECT_TRUE(holds_exactly(t, pts));
+  EXPECT_LT(t.tds().cells().capacity(), 2 * t.number_of_stored_cells());
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_of(pts, unit_cube)));
 }
 
 // A cluster: without the dummies its points do not project to a simplicial complex, so the

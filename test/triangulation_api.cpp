@@ -239,7 +239,12 @@ std::vector<Point_3> bad_points(const Domain& d) {
           Point_3(mid, lo - 0.5 * d.c, other),
           Point_3(std::nextafter(hi, inf), mid, other),
           Point_3(mid, other, hi + d.c),
-          Point_3(mid, std::nextafter(hi, inf), hi)};
+          Point_3(mid, std::nextafter(hi, inf), hi),
+          Point_3(hi + d.c, mid, -inf)}; // named for its infinity, not for the first coordinate
+}
+
+bool has_a_non_finite_coordinate(const Point_3& p) {
+  return !std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z());
 }
 
 TEST(Api, BadPointsAreRejected) {
@@ -257,6 +262,9 @@ TEST(Api, BadPointsAreRejected) {
         ADD_FAILURE() << "insert() accepted it";
       } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find(coordinates(bad)), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("NaN or infinite") != std::string::npos,
+                  has_a_non_finite_coordinate(bad))
+            << e.what();
       }
       EXPECT_TRUE(unchanged(t, ids, before));
       // In the middle of a range of good points.

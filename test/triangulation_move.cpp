@@ -389,7 +389,9 @@ TEST(Move, BulkSmallSetsLargeMotions) {
 }
 
 // Most vertices fail their certificates (large motion): the handle-preserving rebuild. Two
-// vertices sent to the same point merge: one of them survives, with its info.
+// vertices sent to the same point merge: the one listed first survives, with its info. A
+// vertex sent onto the point of one that stays (not listed, or listed at its own point) is
+// removed, as in move_point: the one that stays keeps its handle.
 TEST(Move, BulkRebuildMergesCoincidentPoints) {
   const std::size_t n = 300;
   const std::vector<Point_3> pts = random_dyadic_points(n, unit_cube, 81);
@@ -404,22 +406,56 @@ TEST(Move, BulkRebuildMergesCoincidentPoints) {
     moves.emplace_back(h[i], jitter(pts[i], 1.0 / 8, rng));
     now[i] = wrapped(moves.back().second, unit_cube);
   }
-  moves[7].second = moves[3].second;
+  moves[7].second = moves[3].second; // 3 is listed first
   now[7] = now[3];
+  moves[12].second = pts[11]; // onto 11, which stays: not listed
+  now[12] = now[11] = pts[11];
+  moves[13].second = pts[14]; // onto 14, listed at its own point
+  now[13] = now[14] = pts[14];
+  moves[14].second = pts[14];
+  moves.erase(moves.begin() + 11);
   t.move_points(moves.begin(), moves.end());
   EXPECT_TRUE(t.motion_statistics().rebuilt);
   ASSERT_TRUE(valid(t));
-  ASSERT_EQ(t.number_of_vertices(), n - 1);
+  ASSERT_EQ(t.number_of_vertices(), n - 3);
   std::vector<Point_3> live;
   Point_ids<> ids;
+  std::vector<char> alive(n, 0);
   for (Ti::Vertex_handle v : t.unique_vertex_handles()) {
     const std::size_t i = std::size_t(v->info());
     ASSERT_EQ(v->point(), now[i]);
     ASSERT_EQ(v, h[i]);
+    alive[i] = 1;
     ids.add(now[i], int(live.size()));
     live.push_back(now[i]);
   }
+  EXPECT_TRUE(alive[3] && !alive[7]);
+  EXPECT_TRUE(alive[11] && !alive[12]);
+  EXPECT_TRUE(alive[14] && !alive[13]);
   EXPECT_TRUE(same_as_oracle(canonical_form(t, ids), oracle_of(live, unit_cube)));
+}
+
+// The same rule one by one (a small set: the covering): of two vertices sent to one new point
+// the one listed first stays, and a vertex sent onto the point of one not listed is removed.
+TEST(Move, BulkOneByOneMergesIntoTheFirstListed) {
+  const std::size_t n = 8;
+  const std::vector<Point_3> pts = random_dyadic_points(n, big_cube, 83);
+  Ti t(big_cube.iso());
+  for (std::size_t i = 0; i < n; ++i) t.insert(pts[i])->info() = int(i);
+  ASSERT_FALSE(t.is_1_cover());
+  std::vector<Ti::Vertex_handle> h(n);
+  for (Ti::Vertex_handle v : t.unique_vertex_handles()) h[std::size_t(v->info())] = v;
+  const Point_3 x(37.5, 12.25, -19.875);
+  const std::vector<std::pair<Ti::Vertex_handle, Point_3>> moves = {{h[3], x}, {h[5], x}, {h[6], pts[1]}};
+  t.move_points(moves.begin(), moves.end());
+  ASSERT_TRUE(valid(t));
+  ASSERT_EQ(t.number_of_vertices(), n - 2);
+  std::vector<char> alive(n, 0);
+  for (Ti::Vertex_handle v : t.unique_vertex_handles()) alive[std::size_t(v->info())] = 1;
+  EXPECT_TRUE(alive[3] && !alive[5]);
+  EXPECT_TRUE(alive[1] && !alive[6]);
+  EXPECT_EQ(h[3]->point(), x);
+  EXPECT_EQ(h[1]->point(), pts[1]);
 }
 
 // A lattice moved rigidly by a dyadic translation is the same lattice shifted: every

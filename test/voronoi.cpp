@@ -18,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <random>
 #include <set>
 #include <thread>
 
@@ -168,6 +169,37 @@ TEST(Voronoi, CubicGridCellsAreCubes) {
     }
     EXPECT_EQ(faces, 6);
   }
+}
+
+// A 16^3 grid with every coordinate moved by -1, 0 or 1 units of 2^-51 (about 7e-15 of the
+// spacing, as in initial conditions at high redshift): nearly flat cells whose double volume
+// rounds badly, or to 0. The double Voronoi volumes and cells must still be finite and agree
+// with the exact volumes (they used to be NaN for 16 vertices of a set like this).
+TEST(Voronoi, NearlyExactGridHasFiniteDoubleVolumes) {
+  std::mt19937 g(3);
+  std::vector<Point_3> pts;
+  const double ulp = std::ldexp(1.0, -51);
+  auto x = [&](int i) {
+    double v = i / 16.0 + double(int(g() % 3) - 1) * ulp;
+    return v < 0 ? v + 1 : v;
+  };
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j)
+      for (int k = 0; k < 16; ++k) pts.emplace_back(x(i), x(j), x(k));
+  T_index t(unit_cube.iso());
+  triangulate_indexed(t, pts);
+  ASSERT_TRUE(t.is_valid());
+  const std::vector<Exact> exact = p3dt::voronoi_volumes<Exact>(t);
+  const std::vector<double> rounded = p3dt::voronoi_volumes<double>(t);
+  Exact sum(0);
+  for (const Exact& v : exact) sum += v;
+  EXPECT_EQ(sum, Exact(1));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(rounded[i])) << "vertex " << i;
+    EXPECT_NEAR(rounded[i], CGAL::to_double(exact[i]), 1e-12) << "vertex " << i;
+  }
+  for (T_index::Vertex_handle v : t.unique_vertex_handles())
+    EXPECT_NEAR(p3dt::voronoi_cell(t, v).volume, CGAL::to_double(exact[std::size_t(v->info())]), 1e-12);
 }
 
 // In a cuboid the Voronoi cells of a grid are boxes: with spacings (1/4, 1/4, 1/4) in the

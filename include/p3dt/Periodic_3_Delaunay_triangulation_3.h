@@ -419,8 +419,10 @@ public:
   /// the flips get stuck or would be too many, the triangulation of the new points is rebuilt
   /// instead, still keeping the vertex objects (or, when fewer than one vertex in 16 moved,
   /// everything is put back and the movers go through move_point()). In the covering every vertex goes through
-  /// move_point(). Vertex handles and their info survive; cell handles may not. Two new points
-  /// that coincide merge as in move_point (the later one is removed). Returns the number of
+  /// move_point(). Vertex handles and their info survive; cell handles may not. Vertices sent
+  /// to the same point merge as in move_point: a vertex sent onto the point of one that does
+  /// not move is removed, and of several movers sent to one new point one stays (the first
+  /// listed, unless the flips moved another one there first) and the others are removed. Returns the number of
   /// vertices that were not updated by the flips (moved one by one, or all moved vertices
   /// after a rebuild); motion_statistics() tells more.
   template <class InputIterator>
@@ -610,7 +612,8 @@ private:
   void stored_copies(Vertex_handle v, std::vector<Vertex_handle>& out) const;
   bool is_positively_oriented(Cell_handle c) const;
   void move_one_by_one(std::vector<std::pair<Vertex_handle, Point>>& moves);
-  bool rebuild_keeping_vertices(const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point);
+  bool rebuild_keeping_vertices(const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point,
+                                const std::vector<char>& moved, const std::vector<std::size_t>& rank);
   internal::Vertex_removal<Self> remover_;
   internal::Flip_repair<Self> flips_;
   Motion_statistics motion_statistics_;

@@ -40,7 +40,7 @@ template <class Tr>
 typename Tr::Point circumcenter(const Tr& t, typename Tr::Cell_handle c) {
   using V = internal::Vec3<double>;
   const auto r = internal::cell_frame<double>(t, c, 0, internal::domain_edges<double>(t));
-  const V cc = internal::tetrahedron_circumcentre(r[1], r[2], r[3]);
+  const V cc = internal::circumcentre_in_frame(t, c, 0, r);
   const typename Tr::Point p0 = t.point(c, 0);
   return typename Tr::Point(CGAL::to_double(p0.x()) + cc.x, CGAL::to_double(p0.y()) + cc.y,
                             CGAL::to_double(p0.z()) + cc.z);
@@ -149,12 +149,7 @@ Vec3<double> dual_face(const Tr& t, typename Tr::Cell_handle c, int i, int j, Ve
     const typename Tr::Cell_handle cc = circ;
     const int ii = cc->index(vi);
     const auto r = cell_frame<double>(t, cc, ii, edges);
-    int a[3], n = 0;
-    for (int m = 0; m < 4; ++m)
-      if (m != ii) a[n++] = m;
-    // Relative to vertex ii; the order of the other three does not matter (the formula's
-    // numerator and denominator change sign together).
-    const Vec3<double> x = tetrahedron_circumcentre(r[std::size_t(a[0])], r[std::size_t(a[1])], r[std::size_t(a[2])]);
+    const Vec3<double> x = circumcentre_in_frame(t, cc, ii, r); // relative to vertex ii
     if (corners.empty() || !(corners.back() == x)) corners.push_back(x);
     ++circ;
   } while (circ != done);
@@ -200,7 +195,7 @@ std::vector<NT> voronoi_volumes(const Tr& t, const Index& index, std::size_t n,
   for (auto c : t.unique_cell_handles()) {
     if (!report(done++)) return {};
     const auto r = internal::cell_frame<NT>(t, c, 0, edges); // r[0] is the origin
-    const V cc = internal::tetrahedron_circumcentre(r[1], r[2], r[3]);
+    const V cc = internal::circumcentre_in_frame(t, c, 0, r);
     std::array<V, 4> facet_cc; // circumcentre of the facet opposite l
     for (int l = 0; l < 4; ++l) {
       const int a = (l + 1) & 3, b = (l + 2) & 3, e = (l + 3) & 3;

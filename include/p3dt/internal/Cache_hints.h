@@ -24,6 +24,18 @@ inline void prefetch_neighbours(Cell_handle c) {
 #endif
 }
 
+/// Asks for both cache lines of c.
+template <class Cell_handle>
+inline void prefetch_cell(Cell_handle c) {
+#if defined(__GNUC__)
+  const char* p = reinterpret_cast<const char*>(&*c);
+  __builtin_prefetch(p);
+  __builtin_prefetch(p + sizeof(*c) - 1);
+#else
+  (void)c;
+#endif
+}
+
 } // namespace internal
 } // namespace p3dt
 

@@ -15,9 +15,12 @@
 
 #include <p3dt/Periodic_3_offset_3.h>
 
+#include <CGAL/Exact_rational.h>
 #include <CGAL/number_utils.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <type_traits>
 
@@ -113,6 +116,34 @@ Vec3<NT> domain_edges(const Tr& t) {
   const auto& d = t.domain();
   return {to_nt<NT>(d.xmax()) - to_nt<NT>(d.xmin()), to_nt<NT>(d.ymax()) - to_nt<NT>(d.ymin()),
           to_nt<NT>(d.zmax()) - to_nt<NT>(d.zmin())};
+}
+
+/// The circumcentre of cell c relative to its vertex `base`, given the cell's frame r (from
+/// cell_frame<NT>(t, c, base, ...)). In double, for a double kernel, a nearly flat cell
+/// (|r_a·(r_b×r_c)| ≤ 1e-6·D³, D the longest r) is computed exactly and rounded once: its
+/// double volume can be far off or even 0 (a lattice displaced by 1e-14 of its spacing has
+/// such cells), while its exact circumcentre, the centre of an empty ball among points spread
+/// this densely, lies within about a spacing of the cell. Elsewhere the double error of the
+/// formula stays below 1e-10 of D.
+template <class NT, class Tr>
+Vec3<NT> circumcentre_in_frame(const Tr& t, typename Tr::Cell_handle c, int base, const std::array<Vec3<NT>, 4>& r) {
+  int a[3], n = 0;
+  for (int m = 0; m < 4; ++m)
+    if (m != base) a[n++] = m;
+  const Vec3<NT>&u = r[std::size_t(a[0])], &v = r[std::size_t(a[1])], &w = r[std::size_t(a[2])];
+  if constexpr (std::is_same<NT, double>::value && std::is_same<typename Tr::FT, double>::value) {
+    const double d2 = std::max({dot(u, u), dot(v, v), dot(w, w)});
+    if (!(std::fabs(triple(u, v, w)) > 1e-6 * d2 * std::sqrt(d2))) {
+      using E = CGAL::Exact_rational;
+      const std::array<Vec3<E>, 4> re = cell_frame<E>(t, c, base, domain_edges<E>(t));
+      const Vec3<E> x = tetrahedron_circumcentre(re[std::size_t(a[0])], re[std::size_t(a[1])], re[std::size_t(a[2])]);
+      return {CGAL::to_double(x.x), CGAL::to_double(x.y), CGAL::to_double(x.z)};
+    }
+  } else {
+    (void)t;
+    (void)c;
+  }
+  return tetrahedron_circumcentre(u, v, w);
 }
 
 /// For an edge (i, j) of a positively oriented tetrahedron (0,1,2,3), the other two vertices

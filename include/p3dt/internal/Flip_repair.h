@@ -31,6 +31,7 @@
 #ifndef P3DT_INTERNAL_FLIP_REPAIR_H
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
+#include <p3dt/internal/Cache_hints.h>
 #include <p3dt/internal/Flat_cell_filter.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Tds_journal.h>
@@ -133,6 +134,16 @@ public:
     for (;;) {
       bool progress = false;
       while (!queue_.empty()) {
+        // The facets a few pops ahead: their cell, then (by the time it has arrived) its
+        // neighbour. Most of the pass's facets were found long before, and their cells and
+        // neighbours have left the cache. (Inline here: GCC drops a call to a member function
+        // that only prefetches, as one without effects, when it does not inline it.)
+        const std::size_t size = queue_.size();
+        if (size > prefetch_far) prefetch_cell(queue_[size - 1 - prefetch_far].first);
+        if (size > prefetch_near) {
+          const std::pair<Cell_handle, int>& ahead = queue_[size - 1 - prefetch_near];
+          prefetch_cell(ahead.first->neighbor(ahead.second));
+        }
         const std::pair<Cell_handle, int> f = queue_.back();
         queue_.pop_back();
         if (is_dead(f.first) || is_locally_delaunay(tr, f.first, f.second)) continue;
@@ -475,6 +486,7 @@ private:
   }
 
   std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
+  static constexpr std::size_t prefetch_far = 16, prefetch_near = 8; // pops ahead
   std::vector<Record> journal_;
   std::vector<Cell_handle> created_, dead_;
   std::vector<New_edge> new_edges_;

@@ -241,12 +241,15 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::is_positively_oriented(Cell_
 // The fallback of the bulk update when many vertices fail their certificates: the Delaunay
 // triangulation of the new points is built from scratch (range insertion) in a scratch
 // triangulation, whose cells are then moved into this one (an O(1) swap of the cell
-// containers) and rewired to the old vertex objects, so that handles and info survive. Two
-// vertices moved to the same point merge (the later one is deleted, as in move_point). Gives up
+// containers) and rewired to the old vertex objects, so that handles and info survive.
+// Vertices sent to the same point merge as in move_one_by_one(): a vertex that stays keeps its
+// point, else the mover listed first (`moved` and `rank` per vertex: whether its point changes,
+// the position of its last listing); the others are deleted. Gives up
 // (returns false, nothing changed) if the rebuilt triangulation is not 1-sheeted.
 template <class Gt, class Tds_>
 bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::rebuild_keeping_vertices(
-    const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point) {
+    const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point,
+    const std::vector<char>& moved, const std::vector<std::size_t>& rank) {
   Self fresh(gt_);
   std::vector<Vertex_handle> made(new_point.size()); // the fresh vertex of each new point
   {
@@ -257,19 +260,20 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::rebuild_keeping_vertices(
     fresh.insert(slots.begin(), slots.end());
   }
   if (!fresh.is_1_cover() || fresh.number_of_vertices() == 0) return false;
-  // Each fresh vertex stands for the first old vertex sent to its point (scratch: its number);
-  // the others sent there merge.
+  // Each fresh vertex stands for one old vertex sent to its point (scratch: its number): one
+  // that stays there, else the first listed; the others sent there merge.
   std::vector<Vertex_handle> fv, merged;
   for (auto v = fresh.tds_.vertices_begin(); v != fresh.tds_.vertices_end(); ++v) fv.push_back(v);
+  auto stays = [&](std::size_t i) { return moved[i] == 0; };
   for (std::size_t i = 0; i < verts.size(); ++i) {
     const Vertex_handle w = made[i];
     if (w == Vertex_handle()) throw std::logic_error("p3dt: internal error: a rebuilt vertex was not found");
-    if (w->scratch() >= 0) {
-      merged.push_back(verts[i]);
-      continue;
-    }
-    w->scratch() = std::int32_t(i);
-    verts[i]->set_point(new_point[i]);
+    const std::size_t j = std::size_t(w->scratch());
+    if (w->scratch() < 0 || stays(i) || (!stays(j) && rank[i] < rank[j])) w->scratch() = std::int32_t(i);
+  }
+  for (std::size_t i = 0; i < verts.size(); ++i) {
+    if (made[i]->scratch() != std::int32_t(i)) merged.push_back(verts[i]);
+    else verts[i]->set_point(new_point[i]);
   }
   tds_.cells().swap(fresh.tds_.cells());
   for (auto c = tds_.cells_begin(); c != tds_.cells_end(); ++c)
@@ -291,14 +295,16 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::rebuild_keeping_vertices(
 // at once: a vertex goes onto a point that another mover still occupies only after that one
 // has left, and a cycle of such vertices (a lattice shifted by one spacing) is broken by sending
 // one of them to a free point on its way first. A vertex listed twice goes to its last target;
-// targets that coincide with each other or with a vertex that stays merge, as in move_point().
-// (The fallback of the bulk update: a std::map is fine here.)
+// targets that coincide with each other or with a vertex that stays merge, as in move_point():
+// the movers go in the order of `moves`, so the first listed arrives first and stays, and a
+// vertex that stays is never displaced. (The fallback of the bulk update: a std::map is fine.)
 template <class Gt, class Tds_>
 void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_one_by_one(std::vector<std::pair<Vertex_handle, Point>>& moves) {
   std::set<const Vertex*> listed;
   std::vector<std::pair<Vertex_handle, Point>> todo;
-  for (auto m = moves.rbegin(); m != moves.rend(); ++m)
+  for (auto m = moves.rbegin(); m != moves.rend(); ++m) // the last listing of each vertex
     if (listed.insert(&*m->first).second && !(m->first->point() == m->second)) todo.push_back(*m);
+  std::reverse(todo.begin(), todo.end()); // in the order of the list
   std::map<Point, std::size_t> leaving; // the point of each mover still to go -> its index
   for (std::size_t i = 0; i < todo.size(); ++i) leaving[todo[i].first->point()] = i;
   std::vector<char> done(todo.size(), 0);
@@ -398,6 +404,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
   std::vector<Point> old_point(nv), new_point(nv);
   std::vector<Offset> shift(nv), target_shift(nv); // the lift change now, and the one wanted
   std::vector<char> moved(nv, 0), at_old(nv, 0);
+  std::vector<std::size_t> rank(nv, 0); // the position of each vertex's last listing
   std::vector<std::size_t> back, batch;
   std::vector<Cell_handle> around, shifted_cells;
   for (std::size_t i = 0; i < nv; ++i) {
@@ -420,10 +427,11 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
   };
   // The new points, in one pass over the input (a vertex listed twice goes to its last target).
   try {
-    for (; first != last; ++first) {
+    for (std::size_t position = 0; first != last; ++first, ++position) {
       const std::int32_t i = original(Vertex_handle(first->first))->scratch();
       if (i < 0) throw std::invalid_argument("p3dt: move_points: a handle that is not a vertex of this triangulation");
       new_point[std::size_t(i)] = canonicalize_point(first->second);
+      rank[std::size_t(i)] = position;
     }
   } catch (...) { // a point that is not finite, a foreign handle: nothing changed
     unnumber();
@@ -771,7 +779,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         // A rebuild costs a few microseconds per point, a move_point() about ten times an
         // insertion: with few movers (a particle or two jumping far in a small set) the
         // one-by-one moves are cheaper.
-        if (motion_statistics_.moved * 16 > nv && rebuild_keeping_vertices(verts, new_point)) { // resets the scratch numbers
+        if (motion_statistics_.moved * 16 > nv && rebuild_keeping_vertices(verts, new_point, moved, rank)) { // resets the scratch numbers
           flips_.forget();                                 // the cells were discarded
           motion_statistics_.rebuilt = true;
           return motion_statistics_.moved;
@@ -810,9 +818,16 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
     throw;
   }
   unnumber();
-  if (!packable || undone) {
+  // The movers left for move_one_by_one(), in the order they were listed.
+  auto listed_in_order = [&](const std::vector<char>& which, std::vector<std::pair<Vertex_handle, Point>>& out) {
+    std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < nv; ++i)
-      if (moved[i]) moves.emplace_back(verts[i], new_point[i]);
+      if (which[i]) idx.push_back(i);
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return rank[a] < rank[b]; });
+    for (const std::size_t i : idx) out.emplace_back(verts[i], new_point[i]);
+  };
+  if (!packable || undone) {
+    listed_in_order(moved, moves);
     return one_by_one();
   }
   grid_.renote(tds_.vertices_begin(), tds_.vertices_end());
@@ -820,8 +835,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
 
   // 5. The vertices moved back, one by one.
   std::vector<std::pair<Vertex_handle, Point>> rest;
-  for (std::size_t i = 0; i < nv; ++i)
-    if (at_old[i]) rest.emplace_back(verts[i], new_point[i]);
+  listed_in_order(at_old, rest);
   motion_statistics_.one_by_one = size_type(rest.size());
   move_one_by_one(rest);
   return motion_statistics_.one_by_one;

@@ -52,9 +52,10 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::checked_point(const Point& p,
     throw std::invalid_argument(s.str());
   };
   std::array<FT, 3> x = {p.x(), p.y(), p.z()};
+  for (int a = 0; a < 3; ++a) // first, so that (DBL_MAX, 0, inf) is named for its infinity
+    if (!CGAL::is_finite(CGAL::to_double(x[a]))) complain("has a NaN or infinite coordinate; the domain is");
   bool moved = false;
   for (int a = 0; a < 3; ++a) {
-    if (!CGAL::is_finite(CGAL::to_double(x[a]))) complain("has a NaN or infinite coordinate; the domain is");
     const FT lo = domain().min_coord(a), hi = domain().max_coord(a);
     if (x[a] < lo || x[a] > hi) complain("lies outside the periodic domain");
     if (x[a] == hi) {
@@ -138,10 +139,12 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
   // Into the empty triangulation, a large range starts on the scaffold, in 1 sheet, instead of
   // in the covering (internal/Scaffold_lattice.h). Until the dummies are out, a failure clears
   // the triangulation: it is then as it was, empty. When the points in by then do not make a
-  // simplicial complex without the dummies, it starts over the paper's way, in the covering.
+  // simplicial complex without the dummies, those left are tried again later (each time the
+  // points in have grown by an eighth); if they cannot go even after the last point, the range
+  // starts over the paper's way, in the covering.
   std::vector<Vertex_handle> dummies;
   bool on_scaffold = false;
-  const std::size_t scaffold_until = std::min(count, internal::scaffold_removal_after);
+  std::size_t scaffold_until = count;
   // Report about a thousand times, and at the end (not again while starting over).
   const std::size_t every = std::max<std::size_t>(1, (count + 1023) / 1024);
   std::size_t reported = 0;
@@ -150,6 +153,7 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
   try {
     on_scaffold = n0 == 0 && count >= internal::scaffold_min_points; // also while it is built
     if (on_scaffold) on_scaffold = build_scaffold(dummies);
+    if (on_scaffold) scaffold_until = std::min(count, internal::scaffold_points_per_dummy * dummies.size());
     for (std::size_t n = 0; n < count; ++n) {
       if (n % every == 0 && n >= reported) {
         reported = n + 1;
@@ -173,11 +177,15 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
       hint = v->cell();
       if (on_scaffold && n + 1 == scaffold_until) {
         hint = Cell_handle();
-        if (!remove_scaffold(dummies)) {
+        if (remove_scaffold(dummies)) {
+          on_scaffold = false;
+        } else if (n + 1 < count) { // some dummies stay a while longer
+          scaffold_until = std::min(count, n + 1 + (n + 1) / 8);
+        } else {
           clear();
+          on_scaffold = false;
           n = std::size_t(-1); // start over (the loop's ++n makes it 0)
         }
-        on_scaffold = false;
       }
     }
     if (on_scaffold) { // cancelled on the scaffold: the dummies go, in 1 sheet or in the covering

@@ -19,10 +19,11 @@
 // Boxes of about equal sides matter: boxes elongated like a 1:1:4 domain have empty spheres
 // wider than the short period, so insertions on them kept failing the 1-sheet check.
 // The dummies are removed once the first points of the range are in (all of them for a range
-// below scaffold_removal_after points). The perturbed Delaunay triangulation of a point set is
+// below scaffold_points_per_dummy points per dummy). The perturbed Delaunay triangulation of a point set is
 // unique, so the result is the one of the range alone, exactly as without the scaffold. When
-// a removal would leave no simplicial complex in 1 sheet, the range starts over the paper's
-// way, in the covering. A range point on a dummy's point takes that vertex over (it is not
+// a removal would leave no simplicial complex in 1 sheet, the dummies left stay a while longer;
+// if they still cannot go once the whole range is in, the range starts over the paper's way,
+// in the covering. A range point on a dummy's point takes that vertex over (it is not
 // removed).
 //
 // The lattice must be exact: lo + i·c_a/m_a is rounded in floating point, and a rounded lattice is
@@ -52,10 +53,14 @@ constexpr std::size_t scaffold_max_points = 1024;
 /// Ranges of fewer points start the paper's way, in the covering (measured: below this the
 /// scaffold's removals cost more than the covering phase they save).
 constexpr std::size_t scaffold_min_points = 64;
-/// The dummies are removed after this many points of the range: enough for a simplicial
-/// complex without them in any set spread over the domain, and few enough that the long
-/// edges are recounted (once, by the first removal) over a small triangulation.
-constexpr std::size_t scaffold_removal_after = 4096;
+/// The dummies are removed after this many points of the range per dummy (4096 in a cube, 16
+/// times more in a 4:4:1 box, whose short period needs that many more points per volume):
+/// enough for a simplicial complex without them in any set spread over the domain, and few
+/// enough that the long edges are recounted (once, by the first removal) over a small
+/// triangulation. When a removal would leave no simplicial complex yet, the dummies left are
+/// tried again each time the points in have grown by an eighth, and only a failure after the
+/// last point makes the range start over in the covering.
+constexpr std::size_t scaffold_points_per_dummy = 64;
 
 /// The scaffold's coordinates along each axis, x[a][i] = lo[a] + i·c[a]/m_a for i < m_a; false
 /// when there is none: too many points, or a coordinate that is not exact.

@@ -119,12 +119,13 @@ Vec3<NT> domain_edges(const Tr& t) {
 }
 
 /// The circumcentre of cell c relative to its vertex `base`, given the cell's frame r (from
-/// cell_frame<NT>(t, c, base, ...)). In double, for a double kernel, a nearly flat cell
-/// (|r_a·(r_b×r_c)| ≤ 1e-6·D³, D the longest r) is computed exactly and rounded once: its
-/// double volume can be far off or even 0 (a lattice displaced by 1e-14 of its spacing has
-/// such cells), while its exact circumcentre, the centre of an empty ball among points spread
-/// this densely, lies within about a spacing of the cell. Elsewhere the double error of the
-/// formula stays below 1e-10 of D.
+/// cell_frame<NT>(t, c, base, ...)). In double, for a double kernel, a nearly flat cell is
+/// computed exactly and rounded once: one with |r_a·(r_b×r_c)| ≤ 4e-13·D³ (D the longest r),
+/// where the double volume may be off by more than about 1.5% (its error bound is 6e-15·D³,
+/// Flat_cell_filter.h), or be 0 (a lattice displaced by 1e-14 of its spacing has such cells).
+/// Its exact circumcentre, the centre of an empty ball among points spread this densely, lies
+/// within about a spacing of the cell. Measured (doc/analysis.md): no such cell in uniform
+/// sets or in lattices displaced by 1e-9 of their spacing or more.
 template <class NT, class Tr>
 Vec3<NT> circumcentre_in_frame(const Tr& t, typename Tr::Cell_handle c, int base, const std::array<Vec3<NT>, 4>& r) {
   int a[3], n = 0;
@@ -133,7 +134,7 @@ Vec3<NT> circumcentre_in_frame(const Tr& t, typename Tr::Cell_handle c, int base
   const Vec3<NT>&u = r[std::size_t(a[0])], &v = r[std::size_t(a[1])], &w = r[std::size_t(a[2])];
   if constexpr (std::is_same<NT, double>::value && std::is_same<typename Tr::FT, double>::value) {
     const double d2 = std::max({dot(u, u), dot(v, v), dot(w, w)});
-    if (!(std::fabs(triple(u, v, w)) > 1e-6 * d2 * std::sqrt(d2))) {
+    if (!(std::fabs(triple(u, v, w)) > 4e-13 * d2 * std::sqrt(d2))) {
       using E = CGAL::Exact_rational;
       const std::array<Vec3<E>, 4> re = cell_frame<E>(t, c, base, domain_edges<E>(t));
       const Vec3<E> x = tetrahedron_circumcentre(re[std::size_t(a[0])], re[std::size_t(a[1])], re[std::size_t(a[2])]);

@@ -10,20 +10,6 @@
 namespace p3dt {
 namespace internal {
 
-/// Asks for both cache lines of each neighbour of c. Only a hint: no effect on the results.
-template <class Cell_handle>
-inline void prefetch_neighbours(Cell_handle c) {
-#if defined(__GNUC__)
-  for (int i = 0; i < 4; ++i) {
-    const char* n = reinterpret_cast<const char*>(&*c->neighbor(i));
-    __builtin_prefetch(n);
-    __builtin_prefetch(n + sizeof(*c) - 1);
-  }
-#else
-  (void)c;
-#endif
-}
-
 /// Asks for both cache lines of c.
 template <class Cell_handle>
 inline void prefetch_cell(Cell_handle c) {
@@ -34,6 +20,12 @@ inline void prefetch_cell(Cell_handle c) {
 #else
   (void)c;
 #endif
+}
+
+/// Asks for both cache lines of each neighbour of c. Only a hint: no effect on the results.
+template <class Cell_handle>
+inline void prefetch_neighbours(Cell_handle c) {
+  for (int i = 0; i < 4; ++i) prefetch_cell(c->neighbor(i));
 }
 
 } // namespace internal

@@ -127,7 +127,8 @@ Vec3<NT> domain_edges(const Tr& t) {
 /// within about a spacing of the cell. Measured (doc/analysis.md): no such cell in uniform
 /// sets or in lattices displaced by 1e-9 of their spacing or more.
 template <class NT, class Tr>
-Vec3<NT> circumcentre_in_frame(const Tr& t, typename Tr::Cell_handle c, int base, const std::array<Vec3<NT>, 4>& r) {
+Vec3<NT> circumcentre_in_frame([[maybe_unused]] const Tr& t, [[maybe_unused]] typename Tr::Cell_handle c, int base,
+                               const std::array<Vec3<NT>, 4>& r) {
   int a[3], n = 0;
   for (int m = 0; m < 4; ++m)
     if (m != base) a[n++] = m;
@@ -140,9 +141,6 @@ Vec3<NT> circumcentre_in_frame(const Tr& t, typename Tr::Cell_handle c, int base
       const Vec3<E> x = tetrahedron_circumcentre(re[std::size_t(a[0])], re[std::size_t(a[1])], re[std::size_t(a[2])]);
       return {CGAL::to_double(x.x), CGAL::to_double(x.y), CGAL::to_double(x.z)};
     }
-  } else {
-    (void)t;
-    (void)c;
   }
   return tetrahedron_circumcentre(u, v, w);
 }

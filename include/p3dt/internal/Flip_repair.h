@@ -32,7 +32,6 @@
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
 #include <p3dt/internal/Cache_hints.h>
-#include <p3dt/internal/Flat_cell_filter.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Tds_journal.h>
 
@@ -42,7 +41,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -81,36 +79,12 @@ public:
   /// Whether the facet i of c is locally Delaunay: the vertex of the neighbour across it lies
   /// outside c's perturbed circumsphere.
   static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i) {
-    const auto& pred = tr.geom_traits().lifted_predicates();
     const Cell_handle n = c->neighbor(i);
     const int mi = n->index(c);
-    const Point& q = n->vertex(mi)->point();
-    const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(), &p2 = c->vertex(2)->point(),
-                &p3 = c->vertex(3)->point();
+    // The lift of that vertex in c's frame (zero, without unpacking, when neither cell wraps).
     const bool flat = ((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0;
     const Offset kq = flat ? Offset() : tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
-    const std::array<Offset, 4> k = flat ? std::array<Offset, 4>{}
-                                         : std::array<Offset, 4>{tr.get_offset(c, 0), tr.get_offset(c, 1),
-                                                                 tr.get_offset(c, 2), tr.get_offset(c, 3)};
-    // A floating-point filter first: on the points themselves when both cells lie inside the
-    // domain, else on the lifted differences.
-    if constexpr (std::is_same<typename Tr::FT, double>::value) {
-      int s;
-      if (flat) {
-        s = filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
-      } else {
-        Flat_cell_filter filter(pred.edge_lengths());
-        filter.set(std::array<const Point*, 4>{&p0, &p1, &p2, &p3}, k);
-        s = filter.side_of_oriented_sphere(q, kq);
-      }
-      if (s != 0) return s < 0;
-    } else if (flat) {
-      const CGAL::Oriented_side s =
-          typename Tr::Geom_traits::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
-      if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_NEGATIVE_SIDE;
-    }
-    return pred.side_of_oriented_sphere_perturbed(p0, k[0], p1, k[1], p2, k[2], p3, k[3], q, kq) ==
-           CGAL::ON_NEGATIVE_SIDE;
+    return !tr.in_conflict(c, n->vertex(mi)->point(), kq); // the perturbed test has no ties
   }
 
   /// Records c before its caller changes its offsets, so that undo() restores it too. (A

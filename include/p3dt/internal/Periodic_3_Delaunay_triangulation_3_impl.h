@@ -562,29 +562,30 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::in_conflict(Cell_handle c, c
   const auto& pred = gt_.lifted_predicates();
   const Point &p0 = c->vertex(0)->point(), &p1 = c->vertex(1)->point(),
               &p2 = c->vertex(2)->point(), &p3 = c->vertex(3)->point();
-  const bool flat = kq.is_null() && covering_.copies() == 1 &&
-                    (c->offset_word() & internal::cell_offsets_field()) == 0;
-  if constexpr (std::is_same<FT, double>::value) {
-    // All five lifts zero: a floating-point filter on the points themselves; else the same
-    // filter on the lifted differences (a cell across the domain's faces, or the query lifted
-    // into a neighbouring period).
-    int s;
-    if (flat) {
-      s = internal::filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
+  // All five lifts zero (1 sheet, a zero offset word): a filter on the points themselves (the
+  // kernel's for other number types), the offsets never unpacked.
+  if (kq.is_null() && covering_.copies() == 1 && (c->offset_word() & internal::cell_offsets_field()) == 0) {
+    if constexpr (std::is_same<FT, double>::value) {
+      const int s = internal::filtered_side_of_oriented_sphere(p0, p1, p2, p3, q);
+      if (s != 0) return s > 0;
     } else {
-      internal::Flat_cell_filter filter(pred.edge_lengths());
-      filter.set(std::array<const Point*, 4>{&p0, &p1, &p2, &p3},
-                 std::array<Offset, 4>{get_offset(c, 0), get_offset(c, 1), get_offset(c, 2), get_offset(c, 3)});
-      s = filter.side_of_oriented_sphere(q, kq);
+      const CGAL::Oriented_side s = typename Gt::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
+      if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_POSITIVE_SIDE;
     }
-    if (s != 0) return s > 0;
-  } else if (flat) { // the kernel's filtered predicate
-    const CGAL::Oriented_side s = typename Gt::Kernel().side_of_oriented_sphere_3_object()(p0, p1, p2, p3, q);
-    if (s != CGAL::ON_ORIENTED_BOUNDARY) return s == CGAL::ON_POSITIVE_SIDE;
+    const Offset o;
+    return pred.side_of_oriented_sphere_perturbed(p0, o, p1, o, p2, o, p3, o, q, o) == CGAL::ON_POSITIVE_SIDE;
   }
-  return pred.side_of_oriented_sphere_perturbed(p0, get_offset(c, 0), p1, get_offset(c, 1), p2,
-                                                get_offset(c, 2), p3, get_offset(c, 3), q,
-                                                kq) == CGAL::ON_POSITIVE_SIDE;
+  // Else (a cell across the domain's faces, or the query lifted into a neighbouring period) the
+  // same filter on the lifted differences, for doubles.
+  const std::array<Offset, 4> k = {get_offset(c, 0), get_offset(c, 1), get_offset(c, 2), get_offset(c, 3)};
+  if constexpr (std::is_same<FT, double>::value) {
+    internal::Flat_cell_filter filter(pred.edge_lengths());
+    filter.set(std::array<const Point*, 4>{&p0, &p1, &p2, &p3}, k);
+    const int s = filter.side_of_oriented_sphere(q, kq);
+    if (s != 0) return s > 0;
+  }
+  return pred.side_of_oriented_sphere_perturbed(p0, k[0], p1, k[1], p2, k[2], p3, k[3], q, kq) ==
+         CGAL::ON_POSITIVE_SIDE;
 }
 
 // Bowyer–Watson conflict region, grown from the located cell c. With `check`, also verifies

@@ -94,7 +94,7 @@ TEST(VertexGrid, BucketsKeepTheVertexNearestToTheirCentre) {
       t.insert(pts.begin(), pts.end());
       Grid g;
       g.set_domain(b.lo, b.c);
-      g.reserve_for(n, t.vertices_begin(), t.vertices_end());
+      g.reserve_for(n, Grid::most_per_bucket_unhinted, t.vertices_begin(), t.vertices_end());
       EXPECT_EQ(g.per_axis(), std::max(1, int(std::cbrt(double(n) / 4.0)))) << "grid size for " << n;
       expect_nearest_to_centres(g, t, b, 5u);
 
@@ -103,11 +103,39 @@ TEST(VertexGrid, BucketsKeepTheVertexNearestToTheirCentre) {
       for (auto v = t.vertices_begin(); v != t.vertices_end(); ++v) vs.push_back(v);
       Grid r;
       r.set_domain(b.lo, b.c);
-      r.reserve_for(n, t.vertices_end(), t.vertices_end()); // sized, empty
+      r.reserve_for(n, Grid::most_per_bucket_unhinted, t.vertices_end(), t.vertices_end()); // sized, empty
       for (auto v = vs.rbegin(); v != vs.rend(); ++v) r.note((*v)->point(), *v);
       expect_nearest_to_centres(r, t, b, 5u);
     }
   }
+}
+
+// The grid grows, to about 4 vertices per bucket, only past `most` per bucket, and only when
+// that makes it finer; the vertices it is refilled from are noted again.
+TEST(VertexGrid, GrowsPastTheMostPerBucket) {
+  const Box b{{0, 0, 0}, {1, 1, 1}};
+  const std::vector<Point_3> pts = box_points(300, b, 5u);
+  T t(T::Iso_cuboid(0, 0, 0, 1, 1, 1));
+  t.insert(pts.begin(), pts.end());
+  Grid g;
+  g.set_domain(b.lo, b.c);
+  EXPECT_EQ(g.per_axis(), 0);
+  g.reserve_for(36, 8, t.vertices_begin(), t.vertices_end());
+  EXPECT_EQ(g.per_axis(), 2); // cbrt(36 / 4)
+  g.reserve_for(64, 8, t.vertices_begin(), t.vertices_end());
+  EXPECT_EQ(g.per_axis(), 2) << "8 per bucket is not more than 8";
+  g.reserve_for(107, 8, t.vertices_begin(), t.vertices_end());
+  EXPECT_EQ(g.per_axis(), 2) << "107 points give no finer grid than 2 per axis";
+  g.reserve_for(250, 32, t.vertices_begin(), t.vertices_end());
+  EXPECT_EQ(g.per_axis(), 2) << "250 points are not more than 32 per bucket";
+  g.reserve_for(112, 8, t.vertices_begin(), t.vertices_end());
+  EXPECT_EQ(g.per_axis(), 3);
+  expect_nearest_to_centres(g, t, b, 5u);
+  g.reserve_for(300, 32, t.vertices_begin(), t.vertices_end());
+  EXPECT_EQ(g.per_axis(), 3) << "300 points in 27 buckets are fewer than 32 per bucket";
+  g.reserve_for(300, 8, t.vertices_begin(), t.vertices_end());
+  EXPECT_EQ(g.per_axis(), 4); // cbrt(75)
+  expect_nearest_to_centres(g, t, b, 5u);
 }
 
 TEST(VertexGrid, ForgetAndRenote) {
@@ -117,7 +145,7 @@ TEST(VertexGrid, ForgetAndRenote) {
   t.insert(pts.begin(), pts.end());
   Grid g;
   g.set_domain(b.lo, b.c);
-  g.reserve_for(t.number_of_vertices(), t.vertices_begin(), t.vertices_end());
+  g.reserve_for(t.number_of_vertices(), Grid::most_per_bucket_unhinted, t.vertices_begin(), t.vertices_end());
   std::size_t held = 0, others = 0;
   for (auto v = t.vertices_begin(); v != t.vertices_end(); ++v) {
     const Point_3 p = v->point();

@@ -561,7 +561,7 @@ private:
   void forget_hints() { std::fill(last_copies_.begin(), last_copies_.end(), Vertex_handle()); }
   void refill_grid() {
     reset_grid();
-    grid_.reserve_for(number_of_vertices(), tds_.vertices_begin(), tds_.vertices_end());
+    grid_.reserve_for(number_of_vertices(), Grid::most_per_bucket_unhinted, tds_.vertices_begin(), tds_.vertices_end());
   }
   void relink_copies();
 
@@ -624,7 +624,8 @@ private:
   size_type next_projection_test_ = 2;
   std::vector<Vertex_handle> last_copies_ = std::vector<Vertex_handle>(27); // hints: the copies of the last point
   std::vector<Vertex_handle> new_copies_; // the copies of the point being inserted
-  internal::Vertex_grid<Vertex_handle> grid_;    // hints for calls without one
+  using Grid = internal::Vertex_grid<Vertex_handle>;
+  Grid grid_; // hints for calls without one
 
   // Buffers reused by every insertion (no allocation per conflict search once warm).
   struct Boundary_facet {

@@ -218,7 +218,8 @@ template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_checked(const Point& q, Cell_handle hint) {
   const size_type n = number_of_vertices();
-  grid_.reserve_for(n + 1, tds_.vertices_begin(), tds_.vertices_end()); // may allocate: first
+  const std::size_t most = hint == Cell_handle() ? Grid::most_per_bucket_unhinted : Grid::most_per_bucket_hinted;
+  grid_.reserve_for(n + 1, most, tds_.vertices_begin(), tds_.vertices_end()); // may allocate: first
   const Vertex_handle v = insert_located(q, hint);
   if (number_of_vertices() != n) grid_.note(q, v);
   return v;
@@ -354,7 +355,7 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<V
       }
   build_lattice_cells(dummies, m);
   covering_.adopt_1_sheet(*this);
-  grid_.reserve_for(dummies.size(), tds_.vertices_begin(), tds_.vertices_end());
+  grid_.reserve_for(dummies.size(), Grid::most_per_bucket_hinted, tds_.vertices_begin(), tds_.vertices_end());
   forget_hints();
   return true;
 }

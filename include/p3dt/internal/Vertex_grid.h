@@ -7,9 +7,9 @@
 // bucket: 7.7 walking steps instead of 9.4 for 10^6 points inserted one by one in random
 // order). A walk from that vertex is short, so one-by-one insertion in random order and point
 // location cost O(1) walking steps on reasonable inputs without a Delaunay hierarchy. The grid
-// is a contiguous array (no map), grows by rebuilding when the number of vertices grows
-// eightfold, and only ever holds original vertices, which no switch between the covering and
-// the 1-sheeted torus invalidates.
+// is a contiguous array (no map), rebuilt with about 4 vertices per bucket when they become
+// more than 8 per bucket (32 while the caller gives hints), and only ever holds original
+// vertices, which no switch between the covering and the 1-sheeted torus invalidates.
 #ifndef P3DT_INTERNAL_VERTEX_GRID_H
 #define P3DT_INTERNAL_VERTEX_GRID_H
 
@@ -27,6 +27,11 @@ namespace internal {
 template <class Vertex_handle>
 class Vertex_grid {
 public:
+  /// The most vertices per bucket before the grid grows: few while it places the walks of
+  /// insertions without a hint, more while the caller's hints do (a range insertion: the grid
+  /// then only serves later calls, and its memory stays small).
+  static constexpr std::size_t most_per_bucket_unhinted = 8;
+  static constexpr std::size_t most_per_bucket_hinted = 32;
   void clear() {
     buckets_.clear();
     per_axis_ = 0;
@@ -38,12 +43,14 @@ public:
     c_ = c;
   }
 
-  /// Grows the grid for n vertices if it has fewer than n/8 buckets, refilling it from
-  /// [first, last) (the original vertices). Amortised O(1) per insertion.
+  /// Grows the grid for n vertices if they are more than `most` per bucket, to about 4 per
+  /// bucket, refilling it from [first, last) (the original vertices). Amortised O(1) per
+  /// insertion.
   template <class VertexIt>
-  void reserve_for(std::size_t n, VertexIt first, VertexIt last) {
-    if (per_axis_ != 0 && buckets_.size() * 32 >= n) return;
+  void reserve_for(std::size_t n, std::size_t most, VertexIt first, VertexIt last) {
+    if (per_axis_ != 0 && buckets_.size() * most >= n) return;
     const int per_axis = std::max(1, std::min(512, int(std::cbrt(double(n) / 4.0))));
+    if (per_axis == per_axis_) return; // too few more points for a finer grid
     // Allocate first: if that throws, the grid is as it was.
     std::vector<Bucket> buckets(std::size_t(per_axis) * std::size_t(per_axis) * std::size_t(per_axis));
     buckets_.swap(buckets);

@@ -320,6 +320,47 @@ TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
   EXPECT_GT(emptied, 0);
 }
 
+// A cluster: the scaffold's removal fails at the end, the dummies already out go back in, and
+// the range starts over in the covering (Scaffold.ClusterStartsOverInTheCovering). A failure
+// anywhere, the dummies' return included, leaves a valid triangulation of some of the points
+// (none while the scaffold stands).
+TEST(ExceptionSafety, RangeInsertionWhoseDummiesGoBack) {
+  const std::vector<Point_3> pts =
+      dyadic_cluster(p3dt::internal::scaffold_min_points, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 95u);
+  const Point_ids<> ids(pts);
+  T reference;
+  reference.insert(pts.begin(), pts.end());
+  ASSERT_FALSE(reference.is_1_cover());
+  const Snapshot expected = snapshot(reference, ids);
+  long failed = 0, emptied = 0;
+  for (long k = 0;; ++k) {
+    T t;
+    fault::fired = false;
+    fault::budget = k;
+    bool threw = false;
+    try {
+      t.insert(pts.begin(), pts.end());
+    } catch (const std::bad_alloc&) {
+      threw = true;
+    }
+    fault::budget = -1;
+    ASSERT_TRUE(valid(t)) << "allocation #" << k;
+    if (threw) {
+      ++failed;
+      emptied += t.number_of_vertices() == 0;
+      for (const auto& v : t.unique_vertex_handles())
+        ASSERT_TRUE(std::find(pts.begin(), pts.end(), v->point()) != pts.end()) << "allocation #" << k;
+    } else {
+      ASSERT_TRUE(snapshot(t, ids) == expected) << "allocation #" << k;
+    }
+    if (!fault::fired) break;
+  }
+  std::cout << "  range whose dummies go back: " << failed << " failing allocations, " << emptied
+            << " of them left it empty" << std::endl;
+  EXPECT_GT(emptied, 0);
+  EXPECT_GT(failed, emptied); // some failed in the covering, after the start over
+}
+
 // An Info whose copy throws on demand.
 std::atomic<long> info_budget{-1};
 struct Touchy_info {

@@ -121,22 +121,27 @@ TEST(Scaffold, FlatBoxRangeStaysInOneSheet) {
 }
 
 // A dense cluster with a few uniform points around it: the first 4096 points of the (randomised)
-// insertion order hold about 50 of the uniform ones, too few for a simplicial complex without
-// the dummies, so the dummies left stay while more points come in, and go before the end. (This
-// range used to start over in the covering: a container of 770 000 cells for 203 000.)
+// insertion order hold 25 to 50 of the uniform ones, too few for a simplicial complex without
+// the dummies, so the dummies stay while more points come in, and go before the end. (With 400
+// uniform points this range used to start over in the covering: a container of 770 000 cells
+// for 203 000. With 200 the dummies that could go went, and the checked triangulation left
+// had to lift into the covering at the next insertion, dummies and all: 4 million cells.)
 TEST(Scaffold, DummiesThatCannotGoYetStayLonger) {
-  std::vector<Point_3> pts = dyadic_cluster(30000, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 5);
-  const std::vector<Point_3> spread = random_dyadic_points(400, unit_cube, 6);
-  pts.insert(pts.end(), spread.begin(), spread.end());
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  T t(unit_cube.iso());
-  t.insert(pts.begin(), pts.end());
-  ASSERT_TRUE(valid(t));
-  EXPECT_TRUE(t.is_1_cover());
-  EXPECT_TRUE(holds_exactly(t, pts));
-  EXPECT_LT(t.tds().cells().capacity(), 2 * t.number_of_stored_cells());
-  EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_of(pts, unit_cube)));
+  for (std::size_t spread_points : {std::size_t(200), std::size_t(400)}) {
+    SCOPED_TRACE("uniform points: " + std::to_string(spread_points));
+    std::vector<Point_3> pts = dyadic_cluster(30000, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 5);
+    const std::vector<Point_3> spread = random_dyadic_points(spread_points, unit_cube, 6);
+    pts.insert(pts.end(), spread.begin(), spread.end());
+    std::sort(pts.begin(), pts.end());
+    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+    T t(unit_cube.iso());
+    t.insert(pts.begin(), pts.end());
+    ASSERT_TRUE(valid(t));
+    EXPECT_TRUE(t.is_1_cover());
+    EXPECT_TRUE(holds_exactly(t, pts));
+    EXPECT_LT(t.tds().cells().capacity(), 2 * t.number_of_stored_cells());
+    EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_of(pts, unit_cube)));
+  }
 }
 
 // A cluster: without the dummies its points do not project to a simplicial complex, so the

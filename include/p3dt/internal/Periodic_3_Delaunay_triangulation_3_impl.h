@@ -139,8 +139,8 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
   // Into the empty triangulation, a large range starts on the scaffold, in 1 sheet, instead of
   // in the covering (internal/Scaffold_lattice.h). Until the dummies are out, a failure clears
   // the triangulation: it is then as it was, empty. When the points in by then do not make a
-  // simplicial complex without the dummies, those left are tried again later (each time the
-  // points in have grown by an eighth); if they cannot go even after the last point, the range
+  // simplicial complex without the dummies, they all stay and are tried again later (each time
+  // the points in have grown by an eighth); if they cannot go even after the last point, the range
   // starts over the paper's way, in the covering.
   std::vector<Vertex_handle> dummies;
   bool on_scaffold = false;
@@ -360,18 +360,36 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<V
   return true;
 }
 
-// Takes the scaffold's dummies out, one atomic removal after the other. Returns false as soon
-// as a removal would leave 1 sheet (the points without the dummies do not project to a
-// simplicial complex yet): the caller then starts over in the covering rather than lift this
-// triangulation and remove the rest there.
+// Takes the scaffold's dummies out, one atomic removal after the other, all or none. When a
+// removal would leave 1 sheet (the points with the dummies left do not project to a simplicial
+// complex), the dummies already out go back in, the last out first: each insertion restores
+// the triangulation the matching removal started from (the perturbed Delaunay triangulation
+// of a point set is unique), a simplicial complex, so it stays in 1 sheet, and the whole
+// scaffold's guarantee holds again for the insertions that follow. (Leaving some dummies out
+// would leave a checked triangulation with long edges, which a later insertion may have to
+// lift into the covering, dummies and all.) The dummy that could not go is tried first next
+// time. Returns whether the dummies are out.
 template <class Gt, class Tds_>
 bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove_scaffold(std::vector<Vertex_handle>& dummies) {
+  const typename internal::Covering_space<Self>::Policy_state before = covering_.policy_state();
+  std::vector<Point> out;
+  out.reserve(dummies.size());
   while (!dummies.empty()) {
-    if (!replace_original(dummies.back(), nullptr, false)) return false; // a range point stays
+    const Point p = dummies.back()->point();
+    if (!replace_original(dummies.back(), nullptr, false)) break; // the range's points stay
+    out.push_back(p);
     dummies.pop_back();
   }
-  covering_.scaffold_removed();
-  return true;
+  if (dummies.empty()) {
+    covering_.scaffold_removed();
+    return true;
+  }
+  const Vertex_handle stuck = dummies.back();
+  dummies.pop_back();
+  for (; !out.empty(); out.pop_back()) dummies.push_back(insert_checked(out.back(), Cell_handle()));
+  dummies.push_back(stuck);
+  covering_.restore(before); // the cells are those it was counted on
+  return false;
 }
 
 // The copies go in one after the other, journalled: if any step throws, the copies already

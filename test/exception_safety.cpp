@@ -320,11 +320,11 @@ TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
   EXPECT_GT(emptied, 0);
 }
 
-// A cluster: the scaffold's removal fails at the end, the dummies already out go back in, and
-// the range starts over in the covering (Scaffold.ClusterStartsOverInTheCovering). A failure
-// anywhere, the dummies' return included, leaves a valid triangulation of some of the points
-// (none while the scaffold stands).
-TEST(ExceptionSafety, RangeInsertionWhoseDummiesGoBack) {
+// A 64-point cluster: the scaffold's removal fails after the last point and the range, short,
+// starts over in the covering (Scaffold.ClusterEndsInTheCovering). A failure while the
+// dummies are in leaves the triangulation empty; one after the start over, a valid
+// triangulation of some of the points.
+TEST(ExceptionSafety, RangeInsertionThatStartsOverInTheCovering) {
   const std::vector<Point_3> pts =
       dyadic_cluster(p3dt::internal::scaffold_min_points, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 95u);
   const Point_ids<> ids(pts);
@@ -355,7 +355,7 @@ TEST(ExceptionSafety, RangeInsertionWhoseDummiesGoBack) {
     }
     if (!fault::fired) break;
   }
-  std::cout << "  range whose dummies go back: " << failed << " failing allocations, " << emptied
+  std::cout << "  range that starts over in the covering: " << failed << " failing allocations, " << emptied
             << " of them left it empty" << std::endl;
   EXPECT_GT(emptied, 0);
   EXPECT_GT(failed, emptied); // some failed in the covering, after the start over

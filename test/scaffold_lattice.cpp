@@ -120,6 +120,16 @@ TEST(Scaffold, FlatBoxRangeStaysInOneSheet) {
   EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_delaunay(pts, a, c)));
 }
 
+// n points of a dense cluster (radius 1/32 around centre) and `spread` uniform points, distinct.
+std::vector<Point_3> cluster_and_spread(std::size_t n, const Point_3& centre, std::uint32_t seed, std::size_t spread) {
+  std::vector<Point_3> pts = dyadic_cluster(n, centre, 1.0 / 32, seed);
+  const std::vector<Point_3> around = random_dyadic_points(spread, unit_cube, seed + 1);
+  pts.insert(pts.end(), around.begin(), around.end());
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  return pts;
+}
+
 // A dense cluster with a few uniform points around it: the first 4096 points of the (randomised)
 // insertion order hold 25 to 50 of the uniform ones, too few for a simplicial complex without
 // the dummies, so the dummies stay while more points come in, and go before the end. (With 400
@@ -129,11 +139,7 @@ TEST(Scaffold, FlatBoxRangeStaysInOneSheet) {
 TEST(Scaffold, DummiesThatCannotGoYetStayLonger) {
   for (std::size_t spread_points : {std::size_t(200), std::size_t(400)}) {
     SCOPED_TRACE("uniform points: " + std::to_string(spread_points));
-    std::vector<Point_3> pts = dyadic_cluster(30000, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 5);
-    const std::vector<Point_3> spread = random_dyadic_points(spread_points, unit_cube, 6);
-    pts.insert(pts.end(), spread.begin(), spread.end());
-    std::sort(pts.begin(), pts.end());
-    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+    const std::vector<Point_3> pts = cluster_and_spread(30000, Point_3(0.5, 0.5, 0.5), 5, spread_points);
     T t(unit_cube.iso());
     t.insert(pts.begin(), pts.end());
     ASSERT_TRUE(valid(t));
@@ -145,8 +151,9 @@ TEST(Scaffold, DummiesThatCannotGoYetStayLonger) {
 }
 
 // A cluster: without the dummies its points do not project to a simplicial complex, so the
-// scaffold's removal stops and the range starts over in the covering.
-TEST(Scaffold, ClusterStartsOverInTheCovering) {
+// scaffold's removal fails after the last point, and the range, shorter than 64 points per
+// dummy, starts over in the covering.
+TEST(Scaffold, ClusterEndsInTheCovering) {
   for (std::size_t n : {scaffold_min_points, std::size_t(300), std::size_t(1000)}) {
     SCOPED_TRACE("n = " + std::to_string(n));
     const std::vector<Point_3> pts = dyadic_cluster(n, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 31u + std::uint32_t(n));
@@ -158,6 +165,35 @@ TEST(Scaffold, ClusterStartsOverInTheCovering) {
     t.insert(pts.begin(), pts.end());
     EXPECT_FALSE(t.is_1_cover());
   }
+}
+
+// A cluster of 5000 points with 30 uniform ones around it: the dummies cannot go at any try,
+// the last included; the range had earlier tries and is small, so the triangulation lifts
+// into the covering and the dummies left are removed there.
+TEST(Scaffold, ClusterWithFewPointsAroundLiftsIntoTheCovering) {
+  const std::vector<Point_3> pts = cluster_and_spread(5000, Point_3(0.5, 0.25, 0.75), 17, 30);
+  T t(unit_cube.iso());
+  t.insert(pts.begin(), pts.end());
+  ASSERT_TRUE(valid(t));
+  EXPECT_FALSE(t.is_1_cover());
+  EXPECT_TRUE(holds_exactly(t, pts));
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_of(pts, unit_cube)));
+}
+
+// A lone dense cluster: its dummies cannot go even after the last point, and lifting its
+// 200 000 cells 27 times would exceed internal::scaffold_lift_max_cells, so the range starts
+// over in the covering, which it leaves early: the result is 1-sheeted, and the container
+// (which keeps the capacity of the start over's covering phase) never held 27 copies of it.
+TEST(Scaffold, LargeClusterStartsOverInTheCovering) {
+  const std::vector<Point_3> pts = dyadic_cluster(30000, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 7);
+  T t(unit_cube.iso());
+  t.insert(pts.begin(), pts.end());
+  ASSERT_TRUE(valid(t));
+  EXPECT_TRUE(t.is_1_cover());
+  EXPECT_GT(27 * t.number_of_stored_cells(), p3dt::internal::scaffold_lift_max_cells);
+  EXPECT_LT(t.tds().cells().capacity(), 27 * t.number_of_stored_cells());
+  EXPECT_TRUE(holds_exactly(t, pts));
+  EXPECT_TRUE(same_as_oracle(canonical_form(t, pts), oracle_of(pts, unit_cube)));
 }
 
 // Lattices that contain the scaffold's points (the 8^3 grid holds every dummy of [0,1)^3) and

@@ -573,7 +573,7 @@ private:
   Vertex_handle insert_first(const Point& q);
   static const std::vector<std::array<int, 4>>& lattice_cube_cut();
   bool build_scaffold(std::vector<Vertex_handle>& dummies);
-  bool remove_scaffold(std::vector<Vertex_handle>& dummies);
+  bool remove_scaffold(std::vector<Vertex_handle>& dummies, bool last);
   Vertex_handle build_first_lattice(const Point& q, const internal::Sheets& h, int n);
   void build_lattice_cells(const std::vector<Vertex_handle>& vertex, const internal::Sheets& h);
   Vertex_handle insert_in_covering(const Point& q, Cell_handle hint);

@@ -140,8 +140,10 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
   // in the covering (internal/Scaffold_lattice.h). Until the dummies are out, a failure clears
   // the triangulation: it is then as it was, empty. When the points in by then do not make a
   // simplicial complex without the dummies, they all stay and are tried again later (each time
-  // the points in have grown by an eighth); if they cannot go even after the last point, the range
-  // starts over the paper's way, in the covering.
+  // the points in have grown by an eighth); if they cannot go even after the last point, the
+  // triangulation of a large range lifts into the covering and they are removed there, or, for
+  // a range of fewer than 64 points per dummy or when the lift would be large, the range starts
+  // over the paper's way, in the covering.
   std::vector<Vertex_handle> dummies;
   bool on_scaffold = false;
   std::size_t scaffold_until = count;
@@ -154,6 +156,7 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
     on_scaffold = n0 == 0 && count >= internal::scaffold_min_points; // also while it is built
     if (on_scaffold) on_scaffold = build_scaffold(dummies);
     if (on_scaffold) scaffold_until = std::min(count, internal::scaffold_points_per_dummy * dummies.size());
+    const bool may_lift = scaffold_until < count; // a range of at least 64 points per dummy
     for (std::size_t n = 0; n < count; ++n) {
       if (n % every == 0 && n >= reported) {
         reported = n + 1;
@@ -177,10 +180,15 @@ std::ptrdiff_t Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_range(Input
       hint = v->cell();
       if (on_scaffold && n + 1 == scaffold_until) {
         hint = Cell_handle();
-        if (remove_scaffold(dummies)) {
+        if (remove_scaffold(dummies, n + 1 == count)) {
           on_scaffold = false;
-        } else if (n + 1 < count) { // some dummies stay a while longer
+        } else if (n + 1 < count) { // the dummies stay a while longer
           scaffold_until = std::min(count, n + 1 + (n + 1) / 8);
+        } else if (may_lift && std::size_t(internal::number_of_copies(gt_.covering_sheets())) * tds_.number_of_cells() <=
+                                   internal::scaffold_lift_max_cells) {
+          remove(dummies.begin(), dummies.end()); // lifts into the covering
+          covering_.scaffold_removed();
+          on_scaffold = false;
         } else {
           clear();
           on_scaffold = false;
@@ -370,7 +378,7 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<V
 // lift into the covering, dummies and all.) The dummy that could not go is tried first next
 // time. Returns whether the dummies are out.
 template <class Gt, class Tds_>
-bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove_scaffold(std::vector<Vertex_handle>& dummies) {
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove_scaffold(std::vector<Vertex_handle>& dummies, bool last) {
   const typename internal::Covering_space<Self>::Policy_state before = covering_.policy_state();
   std::vector<Point> out;
   out.reserve(dummies.size());
@@ -384,6 +392,7 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove_scaffold(std::vector<
     covering_.scaffold_removed();
     return true;
   }
+  if (last) return false; // the caller lifts the rest into the covering, or starts over
   const Vertex_handle stuck = dummies.back();
   dummies.pop_back();
   for (; !out.empty(); out.pop_back()) dummies.push_back(insert_checked(out.back(), Cell_handle()));

@@ -57,10 +57,20 @@ constexpr std::size_t scaffold_min_points = 64;
 /// times more in a 4:4:1 box, whose short period needs that many more points per volume):
 /// enough for a simplicial complex without them in any set spread over the domain, and few
 /// enough that the long edges are recounted (once, by the first removal) over a small
-/// triangulation. When a removal would leave no simplicial complex yet, the dummies left are
-/// tried again each time the points in have grown by an eighth, and only a failure after the
-/// last point makes the range start over in the covering.
+/// triangulation. When a removal would leave no simplicial complex yet, the dummies are tried
+/// again each time the points in have grown by an eighth.
 constexpr std::size_t scaffold_points_per_dummy = 64;
+/// When the dummies cannot go even after the last point of a range that had earlier tries (at
+/// least scaffold_points_per_dummy points per dummy), the triangulation lifts into the
+/// covering and the dummies left are removed there, if it then holds at most this many cells
+/// (about 300 MB); otherwise, and for shorter ranges, the range starts over in the covering.
+/// The removals in the covering cost about as much as inserting 1000-2000 points there (a
+/// 64-point cluster: 0.34 s lifted, 0.022 s started over). Measured on lone clusters in a
+/// cube: 0.68 s lifted against 1.24 s started over at 5000 points (the result stays in the
+/// covering; with a few dozen uniform points around the cluster 0.3-0.5 s against 0.8-1.3 s),
+/// 1.22 against 1.48 s at 10 000, 2.2 against 1.1 s at 22 000 (whose start over leaves the
+/// covering early), and 5.2 against 1.4 s at 60 000, which the limit leaves to the start over.
+constexpr std::size_t scaffold_lift_max_cells = std::size_t(1) << 22;
 
 /// The scaffold's coordinates along each axis, x[a][i] = lo[a] + i·c[a]/m_a for i < m_a; false
 /// when there is none: too many points, or a coordinate that is not exact.

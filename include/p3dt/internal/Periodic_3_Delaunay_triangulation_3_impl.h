@@ -376,7 +376,8 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::build_scaffold(std::vector<V
 // scaffold's guarantee holds again for the insertions that follow. (Leaving some dummies out
 // would leave a checked triangulation with long edges, which a later insertion may have to
 // lift into the covering, dummies and all.) The dummy that could not go is tried first next
-// time. Returns whether the dummies are out.
+// time. After the range's `last` point the dummies that went stay out: the caller removes the
+// others in the covering or starts over. Returns whether the dummies are out.
 template <class Gt, class Tds_>
 bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::remove_scaffold(std::vector<Vertex_handle>& dummies, bool last) {
   const typename internal::Covering_space<Self>::Policy_state before = covering_.policy_state();

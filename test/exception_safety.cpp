@@ -285,17 +285,16 @@ TEST(ExceptionSafety, RangeInsertion) {
   EXPECT_GT(partial, 0) << "no failure fell after the first new point";
 }
 
-// Range insertion into the empty triangulation, on the scaffold (internal/Scaffold_lattice.h):
-// until the dummies are out, a failure clears the triangulation, which was empty (unchanged).
-// Below scaffold_points_per_dummy points per dummy they go out at the end, so every failure
-// empties it.
-TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
-  const std::vector<Point_3> pts = random_dyadic_points(p3dt::internal::scaffold_min_points + 36, unit_cube, 43);
+// A range of pts into the empty triangulation with each allocation failing in turn: a run
+// that completes gives the reference triangulation, one that throws is valid and goes to
+// `after_failure`. Returns the number of failing allocations.
+template <class After_failure>
+long sweep_range_into_empty(const std::vector<Point_3>& pts, After_failure after_failure) {
   const Point_ids<> ids(pts);
   T reference;
   reference.insert(pts.begin(), pts.end());
   const Snapshot expected = snapshot(reference, ids);
-  long emptied = 0;
+  long failed = 0;
   for (long k = 0;; ++k) {
     T t;
     fault::fired = false;
@@ -307,15 +306,26 @@ TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
       threw = true;
     }
     fault::budget = -1;
-    ASSERT_TRUE(valid(t)) << "allocation #" << k;
+    EXPECT_TRUE(valid(t)) << "allocation #" << k;
     if (threw) {
-      ASSERT_EQ(t.number_of_vertices(), 0u) << "allocation #" << k;
-      ++emptied;
+      ++failed;
+      after_failure(t, k);
     } else {
-      ASSERT_TRUE(snapshot(t, ids) == expected) << "allocation #" << k;
+      EXPECT_TRUE(snapshot(t, ids) == expected) << "allocation #" << k;
     }
-    if (!fault::fired) break;
+    if (!fault::fired || ::testing::Test::HasFailure()) break;
   }
+  return failed;
+}
+
+// Range insertion into the empty triangulation, on the scaffold (internal/Scaffold_lattice.h):
+// until the dummies are out, a failure clears the triangulation, which was empty (unchanged).
+// Below scaffold_points_per_dummy points per dummy they go out at the end, so every failure
+// empties it.
+TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
+  const std::vector<Point_3> pts = random_dyadic_points(p3dt::internal::scaffold_min_points + 36, unit_cube, 43);
+  const long emptied = sweep_range_into_empty(
+      pts, [](const T& t, long k) { EXPECT_EQ(t.number_of_vertices(), 0u) << "allocation #" << k; });
   std::cout << "  range insertion on the scaffold: " << emptied << " failing allocations, each left it empty" << std::endl;
   EXPECT_GT(emptied, 0);
 }
@@ -327,34 +337,17 @@ TEST(ExceptionSafety, RangeInsertionOnTheScaffold) {
 TEST(ExceptionSafety, RangeInsertionThatStartsOverInTheCovering) {
   const std::vector<Point_3> pts =
       dyadic_cluster(p3dt::internal::scaffold_min_points, Point_3(0.5, 0.5, 0.5), 1.0 / 32, 95u);
-  const Point_ids<> ids(pts);
-  T reference;
-  reference.insert(pts.begin(), pts.end());
-  ASSERT_FALSE(reference.is_1_cover());
-  const Snapshot expected = snapshot(reference, ids);
-  long failed = 0, emptied = 0;
-  for (long k = 0;; ++k) {
-    T t;
-    fault::fired = false;
-    fault::budget = k;
-    bool threw = false;
-    try {
-      t.insert(pts.begin(), pts.end());
-    } catch (const std::bad_alloc&) {
-      threw = true;
-    }
-    fault::budget = -1;
-    ASSERT_TRUE(valid(t)) << "allocation #" << k;
-    if (threw) {
-      ++failed;
-      emptied += t.number_of_vertices() == 0;
-      for (const auto& v : t.unique_vertex_handles())
-        ASSERT_TRUE(std::find(pts.begin(), pts.end(), v->point()) != pts.end()) << "allocation #" << k;
-    } else {
-      ASSERT_TRUE(snapshot(t, ids) == expected) << "allocation #" << k;
-    }
-    if (!fault::fired) break;
+  {
+    T reference;
+    reference.insert(pts.begin(), pts.end());
+    ASSERT_FALSE(reference.is_1_cover());
   }
+  long emptied = 0;
+  const long failed = sweep_range_into_empty(pts, [&](const T& t, long k) {
+    emptied += t.number_of_vertices() == 0;
+    for (const auto& v : t.unique_vertex_handles())
+      EXPECT_TRUE(std::find(pts.begin(), pts.end(), v->point()) != pts.end()) << "allocation #" << k;
+  });
   std::cout << "  range that starts over in the covering: " << failed << " failing allocations, " << emptied
             << " of them left it empty" << std::endl;
   EXPECT_GT(emptied, 0);

@@ -237,14 +237,18 @@ template <class Gt, class Tds_>
 typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_located(const Point& q, Cell_handle hint) {
   if (number_of_vertices() == 0) return insert_first(q);
+  int from = 0; // the start cell's vertex that the query's lift is taken near
   if (hint == Cell_handle()) {
     const Vertex_handle near = grid_.near(q);
-    if (near != Vertex_handle()) hint = near->cell();
+    if (near != Vertex_handle()) {
+      hint = near->cell();
+      from = hint->index(near); // its point is in the cache already: one wait less
+    }
   }
   if (!is_1_cover()) return insert_in_covering(q, hint);
 
   Cell_handle start = start_cell(hint);
-  Offset kq = lift_near(q, 0, start, 0);
+  Offset kq = lift_near(q, 0, start, from);
   Locate_type lt;
   int li, lj;
   const Cell_handle c = walk(q, kq, start, lt, li, lj);
@@ -643,9 +647,14 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::find_conflicts(Cell_handle c
     conflict_lift_.push_back(kq0);
     c0->tds_data().mark_in_conflict();
     internal::prefetch_neighbours(c0);
+    std::size_t asked = 0; // the queued cells whose neighbours' vertices were asked for
     for (std::size_t n = 0; n < conflicts_.size() && ok; ++n) {
       const Cell_handle c = conflicts_[n];
       const Offset kq = conflict_lift_[n];
+      // The vertices of the neighbours of c and of the next cell in the queue: those cells
+      // were asked for when their cell was queued, their vertices come in while c's tests run.
+      for (; asked < conflicts_.size() && asked <= n + 1; ++asked)
+        internal::prefetch_neighbours_vertices(conflicts_[asked]);
       for (int i = 0; i < 4 && ok; ++i) {
         const Cell_handle nb = c->neighbor(i);
         if (nb->tds_data().is_in_conflict()) {
@@ -895,11 +904,13 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::locate(const Point& p, Offset& lo
     lt = EMPTY;
     return Cell_handle();
   }
+  int from = 0;
   if (start == Cell_handle()) {
     const Vertex_handle near = grid_.near(q);
     start = near != Vertex_handle() ? near->cell() : tds_.cells_begin();
+    if (near != Vertex_handle()) from = start->index(near);
   }
-  lo = lift_near(q, 0, start, 0);
+  lo = lift_near(q, 0, start, from);
   return walk(q, lo, start, lt, li, lj);
 }
 

@@ -11,8 +11,9 @@
 namespace p3dt {
 namespace internal {
 
-/// Asks for every cache line of the cell or vertex h: its first and its last byte, since
-/// neither a 72-byte cell nor a 48-byte vertex, 8-byte aligned, spans more than two lines.
+/// Asks for the lines of the first and the last byte of the cell or vertex h: all of its
+/// lines when it has at most 72 bytes and is 8-byte aligned (a cell; a vertex has 48, more
+/// with user data), which then spans two lines at most.
 template <class Handle>
 inline void prefetch_object(Handle h) {
 #if defined(__GNUC__)

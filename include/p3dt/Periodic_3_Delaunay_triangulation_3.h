@@ -602,6 +602,7 @@ private:
   void insert_copies(const Point& q, Cell_handle c, const Offset& kq, Vertex_handle reuse);
   void undo(Journal& journal) noexcept;
   void commit(Journal& journal) noexcept;
+  Cell_handle grid_start(const Point& q, int& from) const;
   Cell_handle start_cell(Cell_handle hint) const;
 
   // Removal and motion (Periodic_3_Delaunay_triangulation_3_dynamic.h).

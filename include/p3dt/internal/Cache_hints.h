@@ -25,16 +25,10 @@ inline void prefetch_object(Handle h) {
 #endif
 }
 
-/// Asks for both cache lines of c.
-template <class Cell_handle>
-inline void prefetch_cell(Cell_handle c) {
-  prefetch_object(c);
-}
-
 /// Asks for both cache lines of each neighbour of c. Only a hint: no effect on the results.
 template <class Cell_handle>
 inline void prefetch_neighbours(Cell_handle c) {
-  for (int i = 0; i < 4; ++i) prefetch_cell(c->neighbor(i));
+  for (int i = 0; i < 4; ++i) prefetch_object(c->neighbor(i));
 }
 
 /// Asks for the vertices of c's neighbours (points, and the fields that the star reads

@@ -113,10 +113,10 @@ public:
         // neighbours have left the cache. (Inline here: GCC drops a call to a member function
         // that only prefetches, as one without effects, when it does not inline it.)
         const std::size_t size = queue_.size();
-        if (size > prefetch_far) prefetch_cell(queue_[size - 1 - prefetch_far].first);
+        if (size > prefetch_far) prefetch_object(queue_[size - 1 - prefetch_far].first);
         if (size > prefetch_near) {
           const std::pair<Cell_handle, int>& ahead = queue_[size - 1 - prefetch_near];
-          prefetch_cell(ahead.first->neighbor(ahead.second));
+          prefetch_object(ahead.first->neighbor(ahead.second));
         }
         const std::pair<Cell_handle, int> f = queue_.back();
         queue_.pop_back();

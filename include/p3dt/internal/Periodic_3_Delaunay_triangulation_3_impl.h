@@ -238,13 +238,7 @@ typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Vertex_handle
 Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::insert_located(const Point& q, Cell_handle hint) {
   if (number_of_vertices() == 0) return insert_first(q);
   int from = 0; // the start cell's vertex that the query's lift is taken near
-  if (hint == Cell_handle()) {
-    const Vertex_handle near = grid_.near(q);
-    if (near != Vertex_handle()) {
-      hint = near->cell();
-      from = hint->index(near); // its point is in the cache already: one wait less
-    }
-  }
+  if (hint == Cell_handle()) hint = grid_start(q, from);
   if (!is_1_cover()) return insert_in_covering(q, hint);
 
   Cell_handle start = start_cell(hint);
@@ -478,6 +472,18 @@ void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::leave_covering_if_possible()
     }
   } catch (const std::bad_alloc&) {
   }
+}
+
+// A cell of the grid's vertex near q, and that vertex's index in it (`from`: the walk takes
+// q's lift near it, its point having just been read); null while the grid is empty.
+template <class Gt, class Tds_>
+typename Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Cell_handle
+Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::grid_start(const Point& q, int& from) const {
+  const Vertex_handle near = grid_.near(q);
+  if (near == Vertex_handle()) return Cell_handle();
+  const Cell_handle c = near->cell();
+  from = c->index(near);
+  return c;
 }
 
 template <class Gt, class Tds_>
@@ -905,11 +911,8 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::locate(const Point& p, Offset& lo
     return Cell_handle();
   }
   int from = 0;
-  if (start == Cell_handle()) {
-    const Vertex_handle near = grid_.near(q);
-    start = near != Vertex_handle() ? near->cell() : tds_.cells_begin();
-    if (near != Vertex_handle()) from = start->index(near);
-  }
+  if (start == Cell_handle()) start = grid_start(q, from);
+  if (start == Cell_handle()) start = tds_.cells_begin();
   lo = lift_near(q, 0, start, from);
   return walk(q, lo, start, lt, li, lj);
 }

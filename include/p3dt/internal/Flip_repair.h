@@ -80,7 +80,10 @@ public:
   /// outside c's perturbed circumsphere.
   static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i) {
     const Cell_handle n = c->neighbor(i);
-    const int mi = n->index(c);
+    return is_locally_delaunay(tr, c, i, n, n->index(c));
+  }
+  /// The same, for a facet whose other side is known: n = c->neighbor(i), c = n->neighbor(mi).
+  static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i, Cell_handle n, int mi) {
     // The lift of that vertex in c's frame (zero, without unpacking, when neither cell wraps).
     const bool flat = ((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0;
     const Offset kq = flat ? Offset() : tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
@@ -277,6 +280,16 @@ private:
     return true;
   }
 
+  // A facet on the outside of a flip's new cells, tested at once, while both cells are in the
+  // cache (the mirror index is known): only a facet that is not locally Delaunay is queued
+  // (and tested again when it is taken, as flips in between may have changed it). A locally
+  // Delaunay facet stays so until one of its two cells changes, and every flip tests the
+  // outer facets of the cells it makes; the caller queues the facets around a point it moves.
+  // (The test may throw, as an exact predicate allocates: the flip is complete by then.)
+  void push_if_bad(const Tr& tr, Cell_handle c, int i, Cell_handle n, int mi) {
+    if (!is_locally_delaunay(tr, c, i, n, mi)) push(c, i);
+  }
+
   // The flip of the facet i of c, if one applies (false: nothing changed).
   bool flip(Tr& tr, Cell_handle c, int i) {
     const auto& pred = tr.geom_traits().lifted_predicates();
@@ -376,8 +389,8 @@ private:
     for (std::size_t t = 0; t < 3; ++t) v[std::size_t(f[t])]->set_cell(T[(t + 1) % 3]);
     new_edges_.push_back({v[std::size_t(i)], e});
     for (std::size_t t = 0; t < 3; ++t) {
-      push(T[t], i);
-      push(T[t], f[t]);
+      push_if_bad(tr, T[t], i, out_n[t], mirror_n[t]);
+      push_if_bad(tr, T[t], f[t], out_c[t], mirror_c[t]);
     }
     ++stats_.flips_23;
     return true;
@@ -451,9 +464,9 @@ private:
     v[std::size_t(g[0])]->set_cell(n); // U_0 = c lost g[0]
     v[std::size_t(g[1])]->set_cell(c);
     for (std::size_t t = 0; t < 2; ++t) {
-      push(U[t], g[t]);
-      push(U[t], i);
-      push(U[t], j0);
+      push_if_bad(tr, U[t], g[t], out_c[t], mirror_c[t]);
+      push_if_bad(tr, U[t], i, out_n[t], mirror_n[t]);
+      push_if_bad(tr, U[t], j0, out_3[t], mirror_3[t]);
     }
     ++stats_.flips_32;
     return true;

@@ -9,8 +9,11 @@
 // the rebuild's number of cells (and with --check passes is_valid()). Nothing asserts speed.
 //
 //   p3dt_timestep_benchmark [--sizes 100000,...] [--displacements 0.01,0.05,0.2,1]
-//                           [--no-cgal] [--check] [--seed S] [--repeat R] [--markdown FILE]
+//                           [--no-cgal] [--check] [--seed S] [--repeat R] [--sort-cells]
+//                           [--markdown FILE]
 // --repeat R: the p3dt update and rebuild are timed R times each and the medians reported.
+// --sort-cells: spatially_sort_cells() on the old triangulation before the update (what a
+// simulation does once before its time steps); timed apart, in its own column.
 // SPDX-License-Identifier: MIT
 
 #include <p3dt/Periodic_3_Delaunay_triangulation_3.h>
@@ -73,13 +76,14 @@ struct Row {
   std::size_t one_by_one, bad_facets, held_back, unstuck, flips;
   bool rebuilt;
   std::size_t cells;
+  double sort = -1; // spatially_sort_cells() before the update (--sort-cells), untimed in `bulk`
 };
 
 } // namespace
 
 int main(int argc, char** argv) {
   std::vector<double> sizes = {100000}, fs = {0.01, 0.05, 0.2, 1.0};
-  bool with_cgal = true, check = false;
+  bool with_cgal = true, check = false, sort_cells = false;
   unsigned seed = 42;
   int repeat = 1;
   std::string markdown;
@@ -96,9 +100,10 @@ int main(int argc, char** argv) {
     else if (a == "--seed") seed = unsigned(std::stoul(next()));
     else if (a == "--repeat") repeat = std::max(1, std::stoi(next()));
     else if (a == "--markdown") markdown = next();
+    else if (a == "--sort-cells") sort_cells = true;
     else {
       std::cout << "usage: p3dt_timestep_benchmark [--sizes N,...] [--displacements f,...] [--no-cgal] "
-                   "[--check] [--seed S] [--repeat R] [--markdown FILE]\n";
+                   "[--check] [--seed S] [--repeat R] [--sort-cells] [--markdown FILE]\n";
       return a == "--help" ? 0 : 2;
     }
   }
@@ -124,12 +129,17 @@ int main(int argc, char** argv) {
 
       // p3dt bulk update and rebuild, `repeat` times each (the medians are reported; the old
       // triangulation is built again, untimed, before each update).
-      std::vector<double> bulk_s, rebuild_s;
+      std::vector<double> bulk_s, rebuild_s, sort_s;
       for (int r = 0; r < repeat; ++r) {
         std::vector<std::pair<Point, std::size_t>> with_info;
         for (std::size_t i = 0; i < n; ++i) with_info.emplace_back(old_pts[i], i);
         T t(T::Iso_cuboid(0, 0, 0, 1, 1, 1));
         t.insert(with_info.begin(), with_info.end());
+        if (sort_cells) {
+          const Clock::time_point ts = Clock::now();
+          t.spatially_sort_cells();
+          sort_s.push_back(seconds_since(ts));
+        }
         std::vector<std::pair<T::Vertex_handle, Point>> moves(n);
         for (T::Vertex_handle v : t.unique_vertex_handles()) moves[v->info()] = {v, new_pts[v->info()]};
         const Clock::time_point t0 = Clock::now();
@@ -159,6 +169,7 @@ int main(int argc, char** argv) {
       }
       row.bulk = median(bulk_s);
       row.rebuild = median(rebuild_s);
+      row.sort = sort_cells ? median(sort_s) : -1;
       // CGAL's move_point, vertex by vertex.
       if (with_cgal) {
         Cgal_t ct(Cgal_t::Iso_cuboid(0, 0, 0, 1, 1, 1));
@@ -179,16 +190,22 @@ int main(int argc, char** argv) {
       rows.push_back(row);
       std::cout << std::setprecision(4) << "n=" << n << " f=" << f << ": bulk " << row.bulk << " s ("
                 << row.bad_facets << " bad facets, " << row.held_back << " held back (" << row.unstuck << " to unstick flips), " << row.flips << " flips, " << row.one_by_one << " moved one by one"
-                << (row.rebuilt ? ", rebuilt" : "") << "), rebuild " << row.rebuild << " s, CGAL move_point " << row.cgal
+                << (row.rebuilt ? ", rebuilt" : "") << ")";
+      if (row.sort >= 0) std::cout << " after sorting the cells in " << row.sort << " s";
+      std::cout << ", rebuild " << row.rebuild << " s, CGAL move_point " << row.cgal
                 << " s, rebuild/bulk " << row.rebuild / row.bulk << std::endl;
     }
   }
   std::ostringstream md;
-  md << "| n | displacement (× mean spacing) | p3dt bulk update (s) | facets not locally Delaunay | "
+  md << "| n | displacement (× mean spacing) | " << (sort_cells ? "cells sorted first (s) | " : "")
+     << "p3dt bulk update (s) | facets not locally Delaunay | "
         "vertices held back | flips | vertices moved one by one | p3dt rebuild (s) | CGAL move_point (s) | rebuild / bulk | CGAL / bulk |\n"
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+     << (sort_cells ? "---:|" : "") << "\n";
   for (const Row& r : rows) {
-    md << std::setprecision(3) << "| " << r.n << " | " << r.f << " | " << r.bulk << " | ";
+    md << std::setprecision(3) << "| " << r.n << " | " << r.f << " | ";
+    if (sort_cells) md << r.sort << " | ";
+    md << r.bulk << " | ";
     md << r.bad_facets << " | " << r.held_back << " | ";
     if (r.rebuilt) md << "rebuilt | — | ";
     else md << r.flips << " | " << r.one_by_one << " | ";

@@ -10,12 +10,14 @@
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <map>
 #include <new>
 #include <optional>
 #include <random>
@@ -836,6 +838,68 @@ TEST(ExceptionSafety, BulkUpdateByRebuild) {
   // The rebuild's own range insertion absorbs failures of its covering -> 1 sheet switch (a
   // later insertion switches): those runs complete, with the reference result.
   EXPECT_LT(r.completed, r.points);
+}
+
+
+// Sorting the cells in memory (internal/Cell_layout.h): every allocation comes before the first
+// change, so each failure leaves the triangulation as it was, and a run without one gives the
+// same triangulation with its cells in order.
+TEST(ExceptionSafety, SpatiallySortCells) {
+  const std::vector<Point_3> pts = random_dyadic_points(500, unit_cube, 61);
+  const T base(pts.begin(), pts.end());
+  const Point_ids<> ids(pts);
+  const Snapshot expected = snapshot(base, ids);
+  const Injection_report r = inject_everywhere(
+      base, ids, [](T& t) { t.spatially_sort_cells(); },
+      [&](const T& t) {
+        const std::array<double, 3> lo = {0, 0, 0}, len = {1, 1, 1};
+        std::uint32_t last = 0;
+        for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) {
+          const std::uint32_t key = p3dt::internal::morton_key(c, lo, len);
+          if (key < last) return false;
+          last = key;
+        }
+        return snapshot(t, ids) == expected;
+      });
+  EXPECT_GT(r.points, 4); // the sort's buffers and the new container's blocks
+  EXPECT_EQ(r.unchanged, r.points);
+}
+
+// A cell info whose copy throws: the copies made so far are undone, the cells stay where
+// they were, and their infos too.
+using Cb_info = CGAL::Triangulation_cell_base_with_info_3<
+    Touchy_info, Gt, CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>>;
+using Vb_plain = CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>;
+using T_cell_info = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Vb_plain, Cb_info>>;
+
+TEST(ExceptionSafety, SpatiallySortCellsWithThrowingCellInfo) {
+  const std::vector<Point_3> pts = random_dyadic_points(300, unit_cube, 63);
+  T_cell_info t(pts.begin(), pts.end());
+  int number = 0;
+  std::map<const void*, int> info_of;
+  for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) {
+    c->info().value = number++;
+    info_of[&*c] = c->info().value;
+  }
+  const Point_ids<> ids(pts);
+  const Canonical_triangulation before = canonical_form(t, ids);
+  for (long k : {0L, 1L, long(t.number_of_cells() / 2), long(t.number_of_cells()) - 1}) {
+    info_budget = k;
+    EXPECT_THROW(t.spatially_sort_cells(), std::runtime_error) << "copy #" << k;
+    info_budget = -1;
+    ASSERT_TRUE(valid(t));
+    EXPECT_EQ(canonical_form(t, ids), before);
+    std::map<const void*, int> now;
+    for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) now[&*c] = c->info().value;
+    EXPECT_EQ(now, info_of) << "copy #" << k << ": the cells moved or lost their info";
+  }
+  t.spatially_sort_cells(); // and without a failure, every info goes with its cell
+  ASSERT_TRUE(valid(t));
+  EXPECT_EQ(canonical_form(t, ids), before);
+  std::vector<int> seen;
+  for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) seen.push_back(c->info().value);
+  std::sort(seen.begin(), seen.end());
+  for (int j = 0; j < number; ++j) ASSERT_EQ(seen[std::size_t(j)], j);
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include <p3dt/Periodic_3_triangulation_ds_cell_base_3.h>
 #include <p3dt/Periodic_3_triangulation_ds_vertex_base_3.h>
 #include <p3dt/internal/Cache_hints.h>
+#include <p3dt/internal/Cell_layout.h>
 #include <p3dt/internal/Covering_space.h>
 #include <p3dt/internal/Draining_sequence.h>
 #include <p3dt/internal/Flat_cell_filter.h>
@@ -440,6 +441,24 @@ public:
     bool undone = false;       ///< the update in place was undone, every mover moved by move_point()
   };
   const Motion_statistics& motion_statistics() const { return motion_statistics_; }
+
+  // ---- Memory layout --------------------------------------------------------------------
+
+  /// Puts the cells in a spatial order in memory (the Morton order of their vertex 0 on a
+  /// 1024³ grid over the domain). Insertion leaves neighbouring cells far apart in memory;
+  /// sorted, they mostly lie within a few pages of each other, and what goes from cell to cell
+  /// waits less on memory: at 10^6 points a move_points() time step about 20% faster. Costs
+  /// about a fifth of a range insertion, and the cells' memory twice while it runs: worth it
+  /// before a run of time steps (doc/dynamic.md). The triangulation does not change;
+  /// invalidates every cell handle (vertex handles and their info stay). If it throws
+  /// (std::bad_alloc, or a cell info's copy), nothing changed.
+  void spatially_sort_cells() {
+    const Iso_cuboid& d = domain();
+    const std::array<double, 3> lo = {CGAL::to_double(d.xmin()), CGAL::to_double(d.ymin()), CGAL::to_double(d.zmin())};
+    const std::array<double, 3> len = {CGAL::to_double(d.xmax()) - lo[0], CGAL::to_double(d.ymax()) - lo[1],
+                                       CGAL::to_double(d.zmax()) - lo[2]};
+    if (dimension() == 3) internal::sort_cells_spatially(tds_, lo, len);
+  }
 
   // ---- Iteration ------------------------------------------------------------------------
   // The stored simplices (27 translates of each in the covering) and the unique ones (each

@@ -41,11 +41,18 @@ add_executable(voronoi_volumes voronoi_volumes.cpp)
 target_link_libraries(voronoi_volumes PRIVATE p3dt::p3dt)
 target_compile_options(voronoi_volumes PRIVATE -Wall -Wextra)
 
-# Small runs as tests: each exits non-zero when a check (volume sums, mass conservation) or a
-# reader round trip fails.
+# A run of time steps: the particles on their Zel'dovich trajectories, one move_points() a step
+# on cells sorted once in memory; each step is compared with a rebuild.
+add_executable(time_steps time_steps.cpp)
+target_link_libraries(time_steps PRIVATE p3dt::p3dt)
+target_compile_options(time_steps PRIVATE -Wall -Wextra)
+
+# Small runs as tests: each exits non-zero when a check (volume sums, mass conservation, a time
+# step against its rebuild) or a reader round trip fails.
 add_test(NAME example_dtfe_density
   COMMAND dtfe_density --particles 16 --grid 8 --pixels 64 --out ${CMAKE_CURRENT_BINARY_DIR}/dtfe_density_test)
 add_test(NAME example_dtfe_density_readers COMMAND dtfe_density --self-test)
+add_test(NAME example_time_steps COMMAND time_steps --particles 16 --steps 4)
 add_test(NAME example_voronoi_volumes_fcc
   COMMAND voronoi_volumes --fcc 3 --box 3 --out ${CMAKE_CURRENT_BINARY_DIR}/voronoi_volumes_fcc.txt)
 add_test(NAME example_voronoi_volumes_random

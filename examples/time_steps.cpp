@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
       t.move_points(moves.begin(), moves.end());
       const double update = seconds_since(t0);
       const T::Motion_statistics& m = t.motion_statistics();
+      if (m.rebuilt) t.spatially_sort_cells(); // a rebuild leaves the insertion's order
 
       std::vector<Point> points;
       for (const auto& x : now.position) points.push_back(point_of(x));

@@ -6,8 +6,6 @@
 
 #include <p3dt/internal/Cell_layout.h>
 
-#include <CGAL/Triangulation_vertex_base_with_info_3.h>
-
 #include <gtest/gtest.h>
 
 #include <map>
@@ -17,11 +15,6 @@
 namespace {
 
 using namespace p3dt_test;
-
-using Info_vb = CGAL::Triangulation_vertex_base_with_info_3<
-    int, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
-using Info_cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
-using Ti = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Info_vb, Info_cb>>;
 
 TEST(CellLayout, MortonCodeInterleavesTheBits) {
   using p3dt::internal::morton_code;
@@ -57,17 +50,7 @@ void expect_sorted_and_unchanged(Tr& t, const std::vector<Point_3>& pts) {
   std::map<const void*, Point_3> vertex_after;
   for (auto v = t.tds().vertices_begin(); v != t.tds().vertices_end(); ++v) vertex_after[&*v] = v->point();
   EXPECT_EQ(vertex_after, vertex_before);
-  const auto& d = t.domain();
-  const std::array<double, 3> lo = {d.xmin(), d.ymin(), d.zmin()};
-  const std::array<double, 3> len = {d.xmax() - d.xmin(), d.ymax() - d.ymin(), d.zmax() - d.zmin()};
-  std::uint32_t last = 0;
-  std::size_t out_of_order = 0;
-  for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) {
-    const std::uint32_t key = p3dt::internal::morton_key(c, lo, len);
-    out_of_order += key < last;
-    last = key;
-  }
-  EXPECT_EQ(out_of_order, 0u);
+  EXPECT_EQ(morton_descents(t), 0u);
 }
 
 TEST(CellLayout, OneSheetCellsEndInMortonOrder) {
@@ -75,15 +58,7 @@ TEST(CellLayout, OneSheetCellsEndInMortonOrder) {
   T t(pts.begin(), pts.end());
   ASSERT_TRUE(t.is_1_cover());
   // The insertion leaves them out of order (else this test would show nothing).
-  const std::array<double, 3> lo = {0, 0, 0}, len = {1, 1, 1};
-  std::size_t descents = 0;
-  std::uint32_t last = 0;
-  for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) {
-    const std::uint32_t key = p3dt::internal::morton_key(c, lo, len);
-    descents += key < last;
-    last = key;
-  }
-  EXPECT_GT(descents, t.number_of_cells() / 10);
+  EXPECT_GT(morton_descents(t), t.number_of_cells() / 10);
   expect_sorted_and_unchanged(t, pts);
 }
 

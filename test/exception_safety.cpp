@@ -851,16 +851,7 @@ TEST(ExceptionSafety, SpatiallySortCells) {
   const Snapshot expected = snapshot(base, ids);
   const Injection_report r = inject_everywhere(
       base, ids, [](T& t) { t.spatially_sort_cells(); },
-      [&](const T& t) {
-        const std::array<double, 3> lo = {0, 0, 0}, len = {1, 1, 1};
-        std::uint32_t last = 0;
-        for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) {
-          const std::uint32_t key = p3dt::internal::morton_key(c, lo, len);
-          if (key < last) return false;
-          last = key;
-        }
-        return snapshot(t, ids) == expected;
-      });
+      [&](const T& t) { return morton_descents(t) == 0 && snapshot(t, ids) == expected; });
   EXPECT_GT(r.points, 4); // the sort's buffers and the new container's blocks
   EXPECT_EQ(r.unchanged, r.points);
 }

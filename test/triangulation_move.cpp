@@ -18,11 +18,6 @@ namespace {
 
 using namespace p3dt_test;
 
-using Info_vb = CGAL::Triangulation_vertex_base_with_info_3<
-    int, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
-using Info_cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
-using Ti = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Info_vb, Info_cb>>;
-
 // A dyadic point near p: p + delta·(random in [-1,1)^3), delta = c·2^-b, unwrapped (it may
 // leave the domain; the library wraps it).
 Point_3 jitter(const Point_3& p, double delta, std::mt19937& rng) {

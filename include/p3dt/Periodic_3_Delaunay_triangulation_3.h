@@ -453,11 +453,9 @@ public:
   /// invalidates every cell handle (vertex handles and their info stay). If it throws
   /// (std::bad_alloc, or a cell info's copy), nothing changed.
   void spatially_sort_cells() {
-    const Iso_cuboid& d = domain();
-    const std::array<double, 3> lo = {CGAL::to_double(d.xmin()), CGAL::to_double(d.ymin()), CGAL::to_double(d.zmin())};
-    const std::array<double, 3> len = {CGAL::to_double(d.xmax()) - lo[0], CGAL::to_double(d.ymax()) - lo[1],
-                                       CGAL::to_double(d.zmax()) - lo[2]};
-    if (dimension() == 3) internal::sort_cells_spatially(tds_, lo, len);
+    std::array<double, 3> lo, c;
+    domain_in_double(lo, c);
+    if (dimension() == 3) internal::sort_cells_spatially(tds_, lo, c);
   }
 
   // ---- Iteration ------------------------------------------------------------------------
@@ -568,13 +566,17 @@ private:
     covering_.reset(gt_.covering_sheets());
     reset_grid();
   }
-  void reset_grid() {
-    grid_.clear();
-    std::array<double, 3> lo, c;
+  // The domain's lower corner and edge lengths in double (for the grid and the cell sort).
+  void domain_in_double(std::array<double, 3>& lo, std::array<double, 3>& c) const {
     for (int a = 0; a < 3; ++a) {
       lo[std::size_t(a)] = CGAL::to_double(domain().min_coord(a));
       c[std::size_t(a)] = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
     }
+  }
+  void reset_grid() {
+    grid_.clear();
+    std::array<double, 3> lo, c;
+    domain_in_double(lo, c);
     grid_.set_domain(lo, c);
   }
   void forget_hints() { std::fill(last_copies_.begin(), last_copies_.end(), Vertex_handle()); }

@@ -13,6 +13,7 @@
 
 #include <CGAL/Exact_rational.h>
 #include <CGAL/NT_converter.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <gtest/gtest.h>
 
@@ -33,6 +34,11 @@ namespace p3dt_test {
 
 using Gt = p3dt::Periodic_3_Delaunay_triangulation_traits_3<Kernel>;
 using T = p3dt::Periodic_3_Delaunay_triangulation_3<Gt>;
+// The same with an int in each vertex (tests of handles and their info).
+using Info_vb = CGAL::Triangulation_vertex_base_with_info_3<
+    int, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
+using Info_cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
+using Ti = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Info_vb, Info_cb>>;
 using Exact = CGAL::Exact_rational;
 
 // ---- Domains ------------------------------------------------------------------------------
@@ -427,6 +433,23 @@ template <class Tr>
   if (t.is_valid()) return ::testing::AssertionSuccess();
   t.is_valid(true);
   return ::testing::AssertionFailure() << "is_valid() is false (see stderr)";
+}
+
+// How many cells, in the order the data structure iterates them, have a smaller Morton key
+// (internal/Cell_layout.h) than the cell before: 0 once spatially_sort_cells() has run.
+template <class Tr>
+std::size_t morton_descents(const Tr& t) {
+  const auto& d = t.domain();
+  const std::array<double, 3> lo = {d.xmin(), d.ymin(), d.zmin()};
+  const std::array<double, 3> len = {d.xmax() - d.xmin(), d.ymax() - d.ymin(), d.zmax() - d.zmin()};
+  std::uint32_t last = 0;
+  std::size_t descents = 0;
+  for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c) {
+    const std::uint32_t key = p3dt::internal::morton_key(c, lo, len);
+    descents += key < last;
+    last = key;
+  }
+  return descents;
 }
 
 // Inserts the points one by one, checking is_valid() after each insertion and that insert()

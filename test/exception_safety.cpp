@@ -13,6 +13,8 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <p3dt/internal/Tds_access.h>
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -854,6 +856,36 @@ TEST(ExceptionSafety, SpatiallySortCells) {
       [&](const T& t) { return morton_descents(t) == 0 && snapshot(t, ids) == expected; });
   EXPECT_GT(r.points, 4); // the sort's buffers and the new container's blocks
   EXPECT_EQ(r.unchanged, r.points);
+}
+
+// A vertex's star gathered into a vector that must grow (internal/Tds_access.h): a failing
+// allocation propagates and leaves no cell marked, so that the next walk finds every cell.
+TEST(ExceptionSafety, AppendStarLeavesNoMark) {
+  const std::vector<Point_3> pts = random_dyadic_points(500, unit_cube, 65);
+  const T t(pts.begin(), pts.end());
+  const T::Vertex_handle v = t.tds().vertices_begin();
+  std::vector<T::Cell_handle> star;
+  p3dt::internal::append_star(v, star);
+  const std::size_t size = star.size();
+  long failed = 0;
+  for (long k = 0;; ++k) {
+    std::vector<T::Cell_handle> out;
+    fault::fired = false;
+    fault::budget = k;
+    try {
+      p3dt::internal::append_star(v, out);
+    } catch (const std::bad_alloc&) {
+      ++failed;
+    }
+    fault::budget = -1;
+    for (auto c = t.tds().cells_begin(); c != t.tds().cells_end(); ++c)
+      ASSERT_TRUE(c->tds_data().is_clear()) << "allocation #" << k;
+    if (!fault::fired) {
+      EXPECT_EQ(out.size(), size);
+      break;
+    }
+  }
+  EXPECT_GT(failed, 2); // the vector grows several times for a star of a few dozen cells
 }
 
 // A cell info whose copy throws: the copies made so far are undone, the cells stay where

@@ -224,7 +224,7 @@ TEST(FlatCellFilter, LiftedCellsAcrossTheFaces) {
   EXPECT_GT(sphere_near.asked, 0);
 }
 
-// Outside 1e-50 < D < 1e50 nothing is decided.
+// Outside 1e-50 < D < 1e50 nothing is decided (the one-shot form: 1e-28 < D < 1e30).
 TEST(FlatCellFilter, OutOfRangeIsNotDecided) {
   for (double scale : {1e-60, 1e60}) {
     const std::array<P, 4> c = {P{0, 0, 0}, P{scale, 0, 0}, P{0, scale, 0}, P{0, 0, scale}};
@@ -232,6 +232,16 @@ TEST(FlatCellFilter, OutOfRangeIsNotDecided) {
     f.set(c[0], c[1], c[2], c[3]);
     EXPECT_EQ(f.orientation(), 0);
     EXPECT_EQ(f.side_of_oriented_sphere(P{scale / 3, scale / 3, scale / 3}), 0);
+  }
+  // The one-shot form compares squares: it decides 1e-28 < D < 1e30 only (below, its bound
+  // would leave the normal range).
+  for (double scale : {1e-29, 1e31, 1e-60, 1e60}) {
+    const P a{0, 0, 0}, b{scale, 0, 0}, c{0, scale, 0}, d{0, 0, scale};
+    EXPECT_EQ(p3dt::internal::filtered_side_of_oriented_sphere(a, b, c, d, P{scale / 3, scale / 3, scale / 3}), 0) << scale;
+  }
+  for (double scale : {1e-27, 1e29}) {
+    const P a{0, 0, 0}, b{scale, 0, 0}, c{0, scale, 0}, d{0, 0, scale};
+    EXPECT_EQ(p3dt::internal::filtered_side_of_oriented_sphere(a, b, c, d, P{scale / 3, scale / 3, scale / 3}), 1) << scale;
   }
 }
 

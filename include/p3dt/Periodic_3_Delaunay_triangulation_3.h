@@ -16,6 +16,7 @@
 #include <p3dt/internal/Initial_lattice.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Scaffold_lattice.h>
+#include <p3dt/internal/Tds_access.h>
 #include <p3dt/internal/Tds_gluing.h>
 #include <p3dt/internal/Tds_journal.h>
 #include <p3dt/internal/Vertex_grid.h>

@@ -21,6 +21,7 @@
 
 #include <p3dt/internal/Analysis_support.h>
 #include <p3dt/internal/Dual_geometry.h>
+#include <p3dt/internal/Tds_access.h>
 
 #include <algorithm>
 #include <array>
@@ -161,23 +162,6 @@ Vec3<double> dual_face(const Tr& t, typename Tr::Cell_handle c, int i, int j, Ve
     s = s * -1.0;
   }
   return s;
-}
-
-/// The cells incident to the stored vertex v, by a walk across the facets through v. Unlike
-/// CGAL's incident_cells() it marks nothing in the data structure, so concurrent queries on an
-/// unchanging triangulation are safe. (A star has a few dozen cells: a linear search is cheap.)
-template <class Vertex_handle, class Cell_handle>
-void star_cells(Vertex_handle v, std::vector<Cell_handle>& star) {
-  star.assign(1, v->cell());
-  for (std::size_t k = 0; k < star.size(); ++k) {
-    const Cell_handle c = star[k];
-    const int iv = c->index(v);
-    for (int i = 0; i < 4; ++i) {
-      if (i == iv) continue;
-      const Cell_handle n = c->neighbor(i);
-      if (std::find(star.begin(), star.end(), n) == star.end()) star.push_back(n);
-    }
-  }
 }
 
 } // namespace internal

@@ -207,10 +207,11 @@ int filtered_side_of_oriented_sphere(const Point& p0, const Point& p1, const Poi
                    lc * (abx * dx + aby * dy + abz * dz) - vol * ld;
   const double x = la > lb ? la : lb, y = lc > ld ? lc : ld;
   const double m2 = x > y ? x : y; // D²
-  // |F| > 1.5e-13·D⁵ compared squared (no square root): for 1e-30 < D < 1e30 neither side
-  // overflows nor leaves the normal range, and the few roundings of the squares are far inside
-  // the bound's 10% of slack (1.36e-13 needed).
-  if (!(m2 > 1e-60 && m2 < 1e60)) return 0; // also NaN
+  // |F| > 1.5e-13·D⁵ compared squared (no square root): for 1e-28 < D < 1e30 neither side
+  // overflows, the bound stays in the normal range (a square below it may not: it is then
+  // below it anyway), and the few roundings of the squares are far inside the bound's 10% of
+  // slack (1.36e-13 needed). (Down to D = 1e-30 the bound, 2.25e-26·D¹⁰, would underflow.)
+  if (!(m2 > 1e-56 && m2 < 1e60)) return 0; // also NaN
   const double m4 = m2 * m2;
   return f * f > 2.25e-26 * (m4 * m4 * m2) ? (f > 0 ? 1 : -1) : 0;
 }

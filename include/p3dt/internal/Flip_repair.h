@@ -33,6 +33,7 @@
 
 #include <p3dt/internal/Cache_hints.h>
 #include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Tds_access.h>
 #include <p3dt/internal/Tds_journal.h>
 
 #include <CGAL/enum.h>
@@ -80,7 +81,7 @@ public:
   /// outside c's perturbed circumsphere.
   static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i) {
     const Cell_handle n = c->neighbor(i);
-    return is_locally_delaunay(tr, c, i, n, n->index(c));
+    return is_locally_delaunay(tr, c, i, n, mirror_index(n, c));
   }
   /// The same, for a facet whose other side is known: n = c->neighbor(i), c = n->neighbor(mi).
   static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i, Cell_handle n, int mi) {
@@ -111,15 +112,24 @@ public:
     for (;;) {
       bool progress = false;
       while (!queue_.empty()) {
-        // The facets a few pops ahead: their cell, then (by the time it has arrived) its
-        // neighbour. Most of the pass's facets were found long before, and their cells and
-        // neighbours have left the cache. (Inline here: GCC drops a call to a member function
-        // that only prefetches, as one without effects, when it does not inline it.)
+        // The facets a few pops ahead, in stages, each some pops after the one before has been
+        // asked for: their cell; its neighbours (a flip relinks them); the neighbours of the
+        // cell across the facet; that cell's vertices (points the tests read). Most of the
+        // pass's facets were found long before, and their cells have left the cache. (Inline
+        // here: GCC drops a call to a member function that only prefetches, as one without
+        // effects, when it does not inline it.)
         const std::size_t size = queue_.size();
-        if (size > prefetch_far) prefetch_object(queue_[size - 1 - prefetch_far].first);
-        if (size > prefetch_near) {
-          const std::pair<Cell_handle, int>& ahead = queue_[size - 1 - prefetch_near];
-          prefetch_object(ahead.first->neighbor(ahead.second));
+        auto across = [&](std::size_t ahead) {
+          const std::pair<Cell_handle, int>& g = queue_[size - 1 - ahead];
+          return g.first->neighbor(g.second);
+        };
+        if (size > prefetch_cell) prefetch_object(queue_[size - 1 - prefetch_cell].first);
+        if (size > prefetch_links) prefetch_neighbours(queue_[size - 1 - prefetch_links].first);
+        if (size > prefetch_across) prefetch_neighbours(across(prefetch_across));
+        if (size > prefetch_points) {
+          const Cell_handle m = across(prefetch_points);
+          for (int j = 0; j < 4; ++j)
+            if (m->vertex(j) != Vertex_handle()) prefetch_object(m->vertex(j)); // none if dead
         }
         const std::pair<Cell_handle, int> f = queue_.back();
         queue_.pop_back();
@@ -294,7 +304,7 @@ private:
   bool flip(Tr& tr, Cell_handle c, int i) {
     const auto& pred = tr.geom_traits().lifted_predicates();
     const Cell_handle n = c->neighbor(i);
-    const int mi = n->index(c);
+    const int mi = mirror_index(n, c);
     const Vertex_handle e = n->vertex(mi);
     if (e == c->vertex(i)) return false; // d and e the same vertex: the new edge would be a loop
     std::array<Offset, 4> k;
@@ -333,7 +343,7 @@ private:
       if (j != i) f[std::size_t(t++)] = j;
     std::array<Vertex_handle, 4> v;
     for (int j = 0; j < 4; ++j) v[std::size_t(j)] = c->vertex(j);
-    const Vertex_handle e = n->vertex(n->index(c));
+    const Vertex_handle e = n->vertex(mirror_index(n, c));
     std::array<Cell_handle, 3> out_c, out_n; // across c's facet opposite f[t], n's facet opposite f[t]
     std::array<int, 3> mirror_c, mirror_n;
     std::array<Cell_handle, 9> all;
@@ -341,7 +351,7 @@ private:
     all[1] = n;
     for (std::size_t t = 0; t < 3; ++t) {
       out_c[t] = c->neighbor(f[t]);
-      out_n[t] = n->neighbor(n->index(v[std::size_t(f[t])]));
+      out_n[t] = n->neighbor(vertex_index(n, v[std::size_t(f[t])]));
       all[2 + 2 * t] = out_c[t];
       all[3 + 2 * t] = out_n[t];
     }
@@ -353,8 +363,8 @@ private:
       if (!fits_normalized(kt[t])) return false;
     }
     for (std::size_t t = 0; t < 3; ++t) {
-      mirror_c[t] = out_c[t]->index(c);
-      mirror_n[t] = out_n[t]->index(n);
+      mirror_c[t] = mirror_index(out_c[t], c);
+      mirror_n[t] = mirror_index(out_n[t], n);
     }
     // Everything that may throw, then the changes.
     made_long_edge_ = made_long_edge_ || tr.geom_traits().lifted_predicates().is_long_edge(
@@ -402,12 +412,12 @@ private:
                const Offset& ke) {
     const Cell_handle c3 = c->neighbor(j0);
     if (c3 == n || c3 == c) return false;
-    const int m3 = c3->index(c);
-    const Vertex_handle e = n->vertex(n->index(c));
+    const int m3 = mirror_index(c3, c);
+    const Vertex_handle e = n->vertex(mirror_index(n, c));
     if (c3->vertex(m3) != e || tr.get_offset(c3, m3) - tr.frame_shift(c, j0, c3) != ke) return false;
     std::array<Vertex_handle, 4> v;
     for (int j = 0; j < 4; ++j) v[std::size_t(j)] = c->vertex(j);
-    if (n->neighbor(n->index(v[std::size_t(j0)])) != c3) return false; // the edge has more cells
+    if (n->neighbor(vertex_index(n, v[std::size_t(j0)])) != c3) return false; // the edge has more cells
     std::array<int, 2> g; // f_k, f_l
     for (int j = 0, t = 0; j < 4; ++j)
       if (j != i && j != j0) g[std::size_t(t++)] = j;
@@ -422,8 +432,8 @@ private:
     for (std::size_t t = 0; t < 2; ++t) {
       const Vertex_handle w = v[std::size_t(g[t])];
       out_c[t] = c->neighbor(g[t]);
-      out_n[t] = n->neighbor(n->index(w));
-      out_3[t] = c3->neighbor(c3->index(w));
+      out_n[t] = n->neighbor(vertex_index(n, w));
+      out_3[t] = c3->neighbor(vertex_index(c3, w));
       all[3 + 3 * t] = out_c[t];
       all[4 + 3 * t] = out_n[t];
       all[5 + 3 * t] = out_3[t];
@@ -436,9 +446,9 @@ private:
       if (!fits_normalized(kt[t])) return false;
     }
     for (std::size_t t = 0; t < 2; ++t) {
-      mirror_c[t] = out_c[t]->index(c);
-      mirror_n[t] = out_n[t]->index(n);
-      mirror_3[t] = out_3[t]->index(c3);
+      mirror_c[t] = mirror_index(out_c[t], c);
+      mirror_n[t] = mirror_index(out_n[t], n);
+      mirror_3[t] = mirror_index(out_3[t], c3);
     }
     make_room();
     for (const Cell_handle& x : {c, n, c3}) record(x);
@@ -473,7 +483,10 @@ private:
   }
 
   std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
-  static constexpr std::size_t prefetch_far = 16, prefetch_near = 8; // pops ahead
+  // How many pops ahead run() asks for a queued facet's cell, its neighbours, the neighbours
+  // of the cell across the facet, and that cell's vertices (chosen by measurement: 10^6
+  // points, 5% of the spacing, the first flipping 0.63 s -> 0.53 s).
+  static constexpr std::size_t prefetch_cell = 16, prefetch_links = 8, prefetch_across = 4, prefetch_points = 2;
   std::vector<Record> journal_;
   std::vector<Cell_handle> created_, dead_;
   std::vector<New_edge> new_edges_;

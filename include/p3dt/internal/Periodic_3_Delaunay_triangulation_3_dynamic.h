@@ -458,7 +458,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
   try {
     // Only the cells around vertices that cross a face change offsets.
     for (std::size_t i = 0; i < nv; ++i)
-      if (shift[i] != Offset()) tds_.incident_cells(verts[i], std::back_inserter(shifted_cells));
+      if (shift[i] != Offset()) internal::append_star(verts[i], shifted_cells);
     auto by_address = [](const Cell_handle& x, const Cell_handle& y) { return std::less<const Cell*>()(&*x, &*y); };
     std::sort(shifted_cells.begin(), shifted_cells.end(), by_address);
     shifted_cells.erase(std::unique(shifted_cells.begin(), shifted_cells.end()), shifted_cells.end());
@@ -482,7 +482,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // every vertex back the old triangulation would be restored, so this ends.
       // A turned cell blames one vertex, the one that moved farthest (the cell is checked
       // again after that one is back, and blames the next if need be).
-      std::vector<char> mobile = moved, ever_held(nv, 0);
+      std::vector<char> mobile = moved;
       std::size_t n_held = 0;
       bool hopeless = false;
       std::vector<double> travel(nv, 0.0);
@@ -501,12 +501,9 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         const std::size_t i = std::size_t(v->scratch());
         return can_hold(i) && (worst == nv || travel[i] > travel[worst]) ? i : worst;
       };
-      // ever_held: only the stars of those vertices hold cells whose points moved after the
-      // pass (which saw every cell at the new points), besides the cells the flips changed.
       auto note_held = [&](std::size_t i) {
         at_old[i] = 1;
         ++n_held;
-        ever_held[i] = 1;
       };
       auto hold = [&](std::size_t i) {
         note_held(i);
@@ -539,7 +536,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           for (std::size_t i : batch) {
             const Vertex_handle v = verts[i];
             const std::size_t first_cell = around.size();
-            tds_.incident_cells(v, std::back_inserter(around));
+            internal::append_star(v, around);
             if (shift[i] != Offset())
               for (std::size_t a = first_cell; a < around.size(); ++a) {
                 const Cell_handle c = around[a];
@@ -599,23 +596,45 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       // after the flips. A few tries, then the caller falls back. The vertices held back here
       // advance in the rounds below like the others.
       const std::size_t flip_budget = 8 * nv + 64;
-      // Whether no cell around the vertices ever held back has a long edge.
+      // Whether no cell around the vertices ever held back has a long edge. The pass saw every
+      // cell with its points where they end; after it, only the vertices held back move, and
+      // the flips make edges (each tested: made_a_long_edge()). So the edges to test are those
+      // at a held-back vertex where it ends: at its arrival (the rounds below test its star
+      // then; long_at_arrival if one was long), or, for those not arrived, here.
+      bool long_at_arrival = false;
       auto no_long_edge_around_held = [&]() {
+        if (long_at_arrival) return false;
         for (std::size_t i = 0; i < nv; ++i) {
-          if (!ever_held[i]) continue;
+          if (!at_old[i]) continue;
           star.clear();
-          tds_.incident_cells(verts[i], std::back_inserter(star));
+          internal::append_star(verts[i], star);
           for (const Cell_handle& c : star)
             if (covering_.long_edge_mask(*this, c) != 0) return false;
         }
         return true;
       };
+      // Whether the cell c is positively oriented with its vertex i back at its old point (and
+      // the others where they are): a first test of a vertex of a turned cell, cheaper than
+      // its star's.
+      auto sets_right = [&](Cell_handle c, std::size_t i) {
+        std::array<const Point*, 4> p;
+        for (int j = 0; j < 4; ++j) {
+          p[std::size_t(j)] = &c->vertex(j)->point();
+          o[std::size_t(j)] = get_offset(c, j);
+        }
+        const std::size_t k = std::size_t(c->index(verts[i]));
+        p[k] = &old_point[i];
+        o[k] -= shift[i];
+        return gt_.lifted_predicates().orientation(*p[0], o[0], *p[1], o[1], *p[2], o[2], *p[3], o[3]) == CGAL::POSITIVE;
+      };
       // Holds back alone, at its old point, the first of the vertices given (those of a turned
       // cell, or of a stuck facet and its neighbour's opposite vertex) that can be held back
-      // with its star staying positively oriented, farthest movers first: no cascade then.
+      // with its star staying positively oriented, farthest movers first: no cascade then. For
+      // the vertices of a turned cell (`turned_cell`), only those that set it right can be.
       // Returns nv if one was held; else the farthest mover among them, to hold back with a
       // cascade (nv + 1: no mover).
-      auto hold_alone = [&](std::initializer_list<Vertex_handle> among) -> std::size_t {
+      auto hold_alone = [&](std::initializer_list<Vertex_handle> among,
+                            Cell_handle turned_cell = Cell_handle()) -> std::size_t {
         std::array<std::size_t, 5> cand{};
         std::size_t k = 0;
         for (const Vertex_handle& v : among) {
@@ -626,8 +645,9 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           for (std::size_t b = a; b > 0 && travel[cand[b]] > travel[cand[b - 1]]; --b) std::swap(cand[b], cand[b - 1]);
         for (std::size_t a = 0; a < k; ++a) {
           const std::size_t i = cand[a];
+          if (turned_cell != Cell_handle() && !sets_right(turned_cell, i)) continue;
           star.clear();
-          tds_.incident_cells(verts[i], std::back_inserter(star));
+          internal::append_star(verts[i], star);
           if (!try_position(i, old_point[i], -shift[i])) continue;
           note_held(i);
           shift[i] = Offset();
@@ -709,12 +729,16 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
           if (!is_positively_oriented(c)) turned.push_back(c);
           if (!maybe_long) maybe_long = covering_.long_edge_mask(*this, c) != 0;
         }
-        for (int i = 0; i < 4; ++i) {
+        // The facets towards higher addresses, as bits: a branch on each comparison would go
+        // either way at random (a misprediction per cell or two, a third of the pass).
+        unsigned higher = 0;
+        for (int i = 0; i < 4; ++i) higher |= unsigned(std::less<const Cell*>()(&*c, &*c->neighbor(i))) << i;
+        for (; higher != 0; higher &= higher - 1) {
+          const int i = internal::lowest_bit(higher);
           const Cell_handle n = c->neighbor(i);
-          if (!std::less<const Cell*>()(&*c, &*n)) continue;
           int side = 0; // of the sphere of c, where n's opposite vertex lies (0: ask the predicate)
           if (use_filter) {
-            const int mi = n->index(c);
+            const int mi = internal::mirror_index(n, c);
             const Point& q = n->vertex(mi)->point();
             if (flat && (n->offset_word() & internal::cell_offsets_field()) == 0)
               side = filter.side_of_oriented_sphere(q);
@@ -732,7 +756,7 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
       for (const Cell_handle& c : turned) {
         if (hopeless || is_positively_oriented(c)) continue; // set right by an earlier one
         hopeless = n_held * 16 > nv;
-        if (hold_alone({c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)}) != nv) blame(c);
+        if (hold_alone({c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)}, c) != nv) blame(c);
       }
       settle();
       motion_statistics_.bad_facets = size_type(bad);
@@ -750,9 +774,12 @@ Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::move_points(InputIterator first, 
         for (std::size_t i = 0; i < nv; ++i) {
           if (!at_old[i]) continue;
           star.clear();
-          tds_.incident_cells(verts[i], std::back_inserter(star));
+          internal::append_star(verts[i], star);
           bool advanced = try_position(i, new_point[i], target_shift[i]);
           if (advanced) {
+            if (!maybe_long && !long_at_arrival) // its edges where they end (see above)
+              for (const Cell_handle& c : star)
+                if (covering_.long_edge_mask(*this, c) != 0) long_at_arrival = true;
             shift[i] = target_shift[i];
             at_old[i] = 0;
             --held;

@@ -224,6 +224,63 @@ TEST(FlatCellFilter, LiftedCellsAcrossTheFaces) {
   EXPECT_GT(sphere_near.asked, 0);
 }
 
+// The flip's orientations with an apex (filtered_orientations_with_apex): each sign it gives is
+// that of the exact orientation of the cell with vertex j replaced by e, entry `skip` is 0, and
+// well-conditioned cases are decided. Apexes at random, on and a few ulps off the planes of the
+// facets through p[skip] (there the exact sign is 0 or tiny), at several scales.
+TEST(FlatCellFilter, OrientationsWithAnApex) {
+  std::mt19937 g(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  long asked = 0, decided = 0, degenerate = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const double scale = std::ldexp(1.0, int(g() % 120) - 60); // 2^-60 .. 2^59
+    // Dyadic coordinates (10 bits), so that an apex on a plane is exactly on it.
+    auto coordinate = [&]() { return scale * double(g() % 1024) / 1024; };
+    std::array<P, 4> c;
+    for (P& p : c) p = {coordinate(), coordinate(), coordinate()};
+    const int skip = int(g() % 4);
+    P e = {coordinate(), coordinate(), coordinate()};
+    if (t % 2 == 1) { // e on (or a few ulps off) the plane through p[skip] and two other vertices
+      const int a = (skip + 1 + int(g() % 3)) % 4, b = (a == (skip + 1) % 4) ? (skip + 2) % 4 : (skip + 1) % 4;
+      const double x = double(g() % 16) / 8 - 0.5, y = double(g() % 16) / 8 - 0.5; // exact
+      for (int j = 0; j < 3; ++j)
+        e[std::size_t(j)] = c[std::size_t(skip)][std::size_t(j)] + x * (c[std::size_t(a)][std::size_t(j)] - c[std::size_t(skip)][std::size_t(j)]) +
+                            y * (c[std::size_t(b)][std::size_t(j)] - c[std::size_t(skip)][std::size_t(j)]);
+      const int ulps = int(g() % 9) - 4;
+      for (int s = 0; s < std::abs(ulps); ++s) e[0] = std::nextafter(e[0], ulps > 0 ? 1e300 : -1e300);
+    }
+    const std::array<const P*, 4> p = {&c[0], &c[1], &c[2], &c[3]};
+    const std::array<int, 4> f = p3dt::internal::filtered_orientations_with_apex(p, e, skip);
+    ASSERT_EQ(f[std::size_t(skip)], 0);
+    for (int j = 0; j < 4; ++j) {
+      if (j == skip) continue;
+      std::array<Ek::Point_3, 4> q = {exact(c[0]), exact(c[1]), exact(c[2]), exact(c[3])};
+      q[std::size_t(j)] = exact(e);
+      const int exact_sign = int(CGAL::orientation(q[0], q[1], q[2], q[3]));
+      degenerate += exact_sign == 0;
+      ++asked;
+      if (f[std::size_t(j)] != 0) {
+        ++decided;
+        ASSERT_EQ(f[std::size_t(j)], exact_sign) << "t " << t << " j " << j;
+      }
+    }
+  }
+  EXPECT_GT(degenerate, 0);            // the test reaches the planes
+  EXPECT_GT(decided * 10, asked * 6); // and the filter decides the rest (half are near a plane)
+  // Outside 1e-28 < D < 1e30 nothing is decided.
+  for (double scale : {1e-29, 1e31}) {
+    const std::array<P, 4> c = {P{0, 0, 0}, P{scale, 0, 0}, P{0, scale, 0}, P{0, 0, scale}};
+    const P e{scale / 3, scale / 3, scale / 3};
+    const std::array<int, 4> f = p3dt::internal::filtered_orientations_with_apex(
+        std::array<const P*, 4>{&c[0], &c[1], &c[2], &c[3]}, e, 0);
+    EXPECT_EQ(f, (std::array<int, 4>{0, 0, 0, 0})) << scale;
+  }
+  const std::array<P, 4> c = {P{0, 0, 0}, P{1, 0, 0}, P{0, 1, 0}, P{0, 0, 1}};
+  const P e{0.25, 0.25, 0.25}; // inside: each replacement keeps the orientation positive
+  EXPECT_EQ(p3dt::internal::filtered_orientations_with_apex(std::array<const P*, 4>{&c[0], &c[1], &c[2], &c[3]}, e, 2),
+            (std::array<int, 4>{1, 1, 0, 1}));
+}
+
 // Outside 1e-50 < D < 1e50 nothing is decided (the one-shot form: 1e-28 < D < 1e30).
 TEST(FlatCellFilter, OutOfRangeIsNotDecided) {
   for (double scale : {1e-60, 1e60}) {

@@ -32,6 +32,7 @@
 #define P3DT_INTERNAL_FLIP_REPAIR_H
 
 #include <p3dt/internal/Cache_hints.h>
+#include <p3dt/internal/Flat_cell_filter.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Tds_access.h>
 #include <p3dt/internal/Tds_journal.h>
@@ -42,6 +43,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -314,7 +316,13 @@ private:
       p[std::size_t(j)] = &c->vertex(j)->point();
     }
     const Offset ke = tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
-    // o[j]: the orientation of c with its vertex j replaced by e (j on the facet).
+    // o[j]: the orientation of c with its vertex j replaced by e (j on the facet). For doubles
+    // and cells that do not wrap (all lifts zero), one filter gives the three at once; the
+    // exact predicate decides what it cannot.
+    std::array<int, 4> filtered = {0, 0, 0, 0};
+    if constexpr (std::is_same<typename Tr::FT, double>::value)
+      if (((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0)
+        filtered = filtered_orientations_with_apex(p, e->point(), i);
     std::array<CGAL::Orientation, 4> o{};
     int negative = -1, negatives = 0;
     for (int j = 0; j < 4; ++j) {
@@ -323,7 +331,9 @@ private:
       std::array<Offset, 4> kq = k;
       q[std::size_t(j)] = &e->point();
       kq[std::size_t(j)] = ke;
-      o[std::size_t(j)] = pred.orientation(*q[0], kq[0], *q[1], kq[1], *q[2], kq[2], *q[3], kq[3]);
+      o[std::size_t(j)] = filtered[std::size_t(j)] != 0
+                              ? CGAL::Orientation(filtered[std::size_t(j)])
+                              : pred.orientation(*q[0], kq[0], *q[1], kq[1], *q[2], kq[2], *q[3], kq[3]);
       if (o[std::size_t(j)] == CGAL::COPLANAR) return false; // a 4→4 or degenerate flip
       if (o[std::size_t(j)] == CGAL::NEGATIVE) {
         negative = j;

@@ -41,12 +41,14 @@
 #include <cmath>
 #include <cstddef>
 
+#ifndef P3DT_ALWAYS_INLINE // inline, also where the compiler would keep a call
 #if defined(__GNUC__)
 #define P3DT_ALWAYS_INLINE inline __attribute__((always_inline))
 #elif defined(_MSC_VER)
 #define P3DT_ALWAYS_INLINE __forceinline
 #else
 #define P3DT_ALWAYS_INLINE inline
+#endif
 #endif
 
 namespace p3dt {

@@ -323,19 +323,19 @@ private:
     if constexpr (std::is_same<typename Tr::FT, double>::value)
       if (((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0)
         filtered = filtered_orientations_with_apex(p, e->point(), i);
-    std::array<CGAL::Orientation, 4> o{};
-    int negative = -1, negatives = 0;
-    for (int j = 0; j < 4; ++j) {
-      if (j == i) continue;
+    auto exact = [&](int j) {
       std::array<const Point*, 4> q = p;
       std::array<Offset, 4> kq = k;
       q[std::size_t(j)] = &e->point();
       kq[std::size_t(j)] = ke;
-      o[std::size_t(j)] = filtered[std::size_t(j)] != 0
-                              ? CGAL::Orientation(filtered[std::size_t(j)])
-                              : pred.orientation(*q[0], kq[0], *q[1], kq[1], *q[2], kq[2], *q[3], kq[3]);
-      if (o[std::size_t(j)] == CGAL::COPLANAR) return false; // a 4→4 or degenerate flip
-      if (o[std::size_t(j)] == CGAL::NEGATIVE) {
+      return pred.orientation(*q[0], kq[0], *q[1], kq[1], *q[2], kq[2], *q[3], kq[3]);
+    };
+    int negative = -1, negatives = 0;
+    for (int j = 0; j < 4; ++j) {
+      if (j == i) continue;
+      const CGAL::Orientation o = filtered[std::size_t(j)] != 0 ? CGAL::Orientation(filtered[std::size_t(j)]) : exact(j);
+      if (o == CGAL::COPLANAR) return false; // a 4→4 or degenerate flip
+      if (o == CGAL::NEGATIVE) {
         negative = j;
         ++negatives;
       }

@@ -43,11 +43,13 @@ if(NOT P3DT_BENCH_REVISION_TEXT)
   endif()
 endif()
 
-target_compile_definitions(p3dt_benchmark PRIVATE
+# Both benchmarks print these in their reports.
+set(P3DT_BENCH_DEFINITIONS
   "P3DT_BENCH_REVISION=\"p3dt ${PROJECT_VERSION}, ${P3DT_BENCH_REVISION_TEXT}\""
   "P3DT_BENCH_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\""
   "P3DT_BENCH_BUILD_TYPE=\"$<CONFIG>\""
   "P3DT_BENCH_FLAGS=\"${CMAKE_CXX_FLAGS} ${P3DT_BENCH_CONFIG_FLAGS} -std=c++17 ${P3DT_BENCH_CGAL_OPTIONS}\"")
+target_compile_definitions(p3dt_benchmark PRIVATE ${P3DT_BENCH_DEFINITIONS})
 
 # Smoke test for CI: every mode at a tiny size; it must run and print its report. No speed
 # assertion: it fails only if a run fails or the periodic codes disagree on the cell count.
@@ -64,6 +66,17 @@ set_tests_properties(benchmark_smoke PROPERTIES TIMEOUT 600 LABELS benchmark)
 add_executable(p3dt_timestep_benchmark p3dt_timestep_benchmark.cpp)
 target_link_libraries(p3dt_timestep_benchmark PRIVATE p3dt::p3dt)
 target_compile_options(p3dt_timestep_benchmark PRIVATE -Wall -Wextra)
+target_compile_definitions(p3dt_timestep_benchmark PRIVATE ${P3DT_BENCH_DEFINITIONS})
 add_test(NAME timestep_benchmark_smoke
-  COMMAND p3dt_timestep_benchmark --sizes 2000 --displacements 0.05,1 --check)
+  COMMAND p3dt_timestep_benchmark --sizes 2000 --displacements 0.05,1 --check
+          --csv ${CMAKE_CURRENT_BINARY_DIR}/timestep_benchmark_smoke.csv
+          --markdown ${CMAKE_CURRENT_BINARY_DIR}/timestep_benchmark_smoke.md)
 set_tests_properties(timestep_benchmark_smoke PROPERTIES TIMEOUT 600 LABELS benchmark)
+
+# The engine's hot paths (range and one-by-one insertion, a time step, Voronoi volumes) on one
+# uniform set, for comparing two versions of the headers side by side. Not built by default:
+#   cmake --build build/default --target p3dt_engine_benchmark
+#   ./benchmark/p3dt_engine_benchmark --n 1000000 --repeat 3 --displacement 0.05
+add_executable(p3dt_engine_benchmark EXCLUDE_FROM_ALL p3dt_engine_benchmark.cpp)
+target_link_libraries(p3dt_engine_benchmark PRIVATE p3dt::p3dt)
+target_compile_options(p3dt_engine_benchmark PRIVATE -Wall -Wextra)

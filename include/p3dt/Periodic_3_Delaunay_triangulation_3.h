@@ -7,30 +7,22 @@
 #include <p3dt/Periodic_3_offset_3.h>
 #include <p3dt/Periodic_3_triangulation_ds_cell_base_3.h>
 #include <p3dt/Periodic_3_triangulation_ds_vertex_base_3.h>
-#include <p3dt/internal/Cache_hints.h>
 #include <p3dt/internal/Cell_layout.h>
-#include <p3dt/internal/Covering_space.h>
-#include <p3dt/internal/Draining_sequence.h>
-#include <p3dt/internal/Flat_cell_filter.h>
 #include <p3dt/internal/Flip_repair.h>
 #include <p3dt/internal/Initial_lattice.h>
 #include <p3dt/internal/Offset_arithmetic.h>
-#include <p3dt/internal/Scaffold_lattice.h>
-#include <p3dt/internal/Tds_access.h>
+#include <p3dt/internal/Star_builder.h>
 #include <p3dt/internal/Tds_gluing.h>
-#include <p3dt/internal/Tds_journal.h>
-#include <p3dt/internal/Vertex_grid.h>
+#include <p3dt/internal/Triangulation_core.h>
+#include <p3dt/internal/Validity_test.h>
 #include <p3dt/internal/Vertex_removal.h>
 
 #include <CGAL/Default.h>
 #include <CGAL/Iterator_range.h>
-#include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/Triangulation_cell_base_3.h>
 #include <CGAL/Triangulation_data_structure_3.h>
 #include <CGAL/Triangulation_vertex_base_3.h>
 #include <CGAL/iterator.h>
-#include <CGAL/property_map.h>
-#include <CGAL/spatial_sort.h>
 
 #include <algorithm>
 #include <array>
@@ -51,7 +43,7 @@ template <class Gt, class Tds_ = CGAL::Default>
 class Periodic_3_Delaunay_triangulation_3;
 
 namespace internal {
-template <class Tr>
+template <class Core>
 struct Triangulation_io;
 }
 
@@ -81,13 +73,28 @@ using Default_periodic_3_tds = CGAL::Triangulation_data_structure_3<
 /// Names and signatures follow CGAL's `Periodic_3_Delaunay_triangulation_3`, so code written
 /// for CGAL compiles after a change of namespace.
 template <class Gt, class Tds_>
-class Periodic_3_Delaunay_triangulation_3 {
+class Periodic_3_Delaunay_triangulation_3
+    : private internal::Triangulation_core<Gt, typename CGAL::Default::Get<Tds_, Default_periodic_3_tds<Gt>>::type> {
   using Self = Periodic_3_Delaunay_triangulation_3<Gt, Tds_>;
+  using Core = internal::Triangulation_core<Gt, typename CGAL::Default::Get<Tds_, Default_periodic_3_tds<Gt>>::type>;
+  // The shared state and geometry (internal/Triangulation_core.h), used by name below.
+  using Core::covering_;
+  using Core::grid_;
+  using Core::gt_;
+  using Core::tds_;
+  using Core::forget_hints;
+  using Core::frame_shift;
+  using Core::grid_start;
+  using Core::is_positively_oriented;
+  using Core::last_copies_;
+  using Core::lift_near;
+  using Core::start_cell;
+  using Core::walk;
+  using Grid = typename Core::Grid;
 
 public:
   using Geom_traits = Gt;
-  using Triangulation_data_structure =
-      typename CGAL::Default::Get<Tds_, Default_periodic_3_tds<Gt>>::type;
+  using Triangulation_data_structure = typename Core::Tds;
   using Tds = Triangulation_data_structure;
 
   using FT = typename Gt::FT;
@@ -119,7 +126,12 @@ public:
   using Facet_iterator = typename Tds::Facet_iterator;
 
   /// Where a query point lies (as CGAL's); EMPTY for an empty triangulation.
-  enum Locate_type { VERTEX = 0, EDGE, FACET, CELL, EMPTY };
+  using Locate_type = internal::Locate_types::Locate_type;
+  static constexpr Locate_type VERTEX = internal::Locate_types::VERTEX;
+  static constexpr Locate_type EDGE = internal::Locate_types::EDGE;
+  static constexpr Locate_type FACET = internal::Locate_types::FACET;
+  static constexpr Locate_type CELL = internal::Locate_types::CELL;
+  static constexpr Locate_type EMPTY = internal::Locate_types::EMPTY;
 
 private:
   // Predicates of the "unique" iterators: they skip the stored simplices that are not the
@@ -149,11 +161,11 @@ public:
   /// std::invalid_argument if the traits reject it, see their set_domain()).
   explicit Periodic_3_Delaunay_triangulation_3(const Iso_cuboid& domain = Iso_cuboid(0, 0, 0, 1, 1, 1),
                                                const Geom_traits& gt = Geom_traits())
-      : gt_(gt) {
+      : Core(gt) {
     gt_.set_domain(domain);
     init_tds();
   }
-  explicit Periodic_3_Delaunay_triangulation_3(const Geom_traits& gt) : gt_(gt) { init_tds(); }
+  explicit Periodic_3_Delaunay_triangulation_3(const Geom_traits& gt) : Core(gt) { init_tds(); }
 
   /// The triangulation of the points of [first, last) (see insert(first, last)).
   template <class InputIterator>
@@ -164,32 +176,18 @@ public:
     insert(first, last);
   }
 
-  Periodic_3_Delaunay_triangulation_3(const Periodic_3_Delaunay_triangulation_3& other)
-      : gt_(other.gt_), tds_(other.tds_), covering_(other.covering_),
-        next_projection_test_(other.next_projection_test_) {
-    relink_copies();
-    refill_grid();
-  }
+  Periodic_3_Delaunay_triangulation_3(const Periodic_3_Delaunay_triangulation_3& other) : Core(other) {}
   Periodic_3_Delaunay_triangulation_3& operator=(Periodic_3_Delaunay_triangulation_3 other) {
     swap(other);
     return *this;
   }
   /// Exchanges the two triangulations in O(1); handles stay valid and change owner.
-  void swap(Periodic_3_Delaunay_triangulation_3& other) {
-    std::swap(gt_, other.gt_);
-    tds_.swap(other.tds_);
-    std::swap(covering_, other.covering_);
-    std::swap(next_projection_test_, other.next_projection_test_);
-    std::swap(grid_, other.grid_);
-    forget_hints();
-    other.forget_hints();
-  }
+  void swap(Periodic_3_Delaunay_triangulation_3& other) { Core::swap(other); }
   /// Removes all points; the domain stays.
   void clear() {
     covering_.reset(gt_.covering_sheets()); // the one step that may allocate: first
     tds_.clear();
     init_tds();
-    next_projection_test_ = 2;
     forget_hints();
   }
 
@@ -235,12 +233,9 @@ public:
 
   /// The original of a vertex: itself for an original, the original point's vertex for a
   /// periodic copy in the covering.
-  Vertex_handle original(Vertex_handle v) const {
-    const Vertex_handle o = v->original_link();
-    return o == Vertex_handle() ? v : o;
-  }
+  Vertex_handle original(Vertex_handle v) const { return Core::original(v); }
   /// The lift of vertex i of cell c: c uses the copy v->point() + get_offset(c, i)∘c.
-  Offset get_offset(Cell_handle c, int i) const { return covering_.lift(c, i); }
+  Offset get_offset(Cell_handle c, int i) const { return Core::get_offset(c, i); }
   /// (point, offset of the copy): the offset is zero for an original vertex.
   Periodic_point periodic_point(Vertex_handle v) const {
     return Periodic_point(v->point(), covering_.copy_shift_of(v->copy_index()));
@@ -292,7 +287,7 @@ public:
   /// a multiple of the edge length — rounded in floating point, so a point far outside may land
   /// a rounding error away from its exact image. Throws std::invalid_argument for a NaN or an
   /// infinite coordinate. For simulation codes whose particles drift out of the box.
-  Point canonicalize_point(const Point& p) const;
+  Point canonicalize_point(const Point& p) const { return Core::canonicalize_point(p); }
 
   // ---- Queries --------------------------------------------------------------------------
 
@@ -320,7 +315,7 @@ public:
   /// Theorem 2 of the paper: true iff the projection of the stored triangulation to the
   /// 1-sheeted torus is a simplicial complex (always true once in 1 sheet).
   bool is_triangulation_in_1_sheet() const {
-    return number_of_vertices() != 0 && covering_.projection_is_simplicial_complex(*this);
+    return number_of_vertices() != 0 && covering_.projection_is_simplicial_complex(core());
   }
 
   // ---- Insertion ------------------------------------------------------------------------
@@ -338,12 +333,12 @@ public:
   /// switch from the covering to 1 sheet after an insertion is skipped, not reported, when
   /// memory runs out during it; a later insertion tries again.
   Vertex_handle insert(const Point& p, Cell_handle hint = Cell_handle()) {
-    return insert_checked(checked_point(p, std::size_t(-1)), hint);
+    return insert_validated(this->validated_point(p, std::size_t(-1)), hint);
   }
 
   /// Inserts the points of [first, last) after sorting them along a space-filling curve
   /// (CGAL's spatial_sort, a biased randomised insertion order); returns the number of new
-  /// vertices. All points are checked first: if any is invalid, std::invalid_argument names it
+  /// vertices. All points are validated first: if any is invalid, std::invalid_argument names it
   /// and nothing is inserted. If the result is still in the covering, its projection is tried
   /// (Theorem 2): the result is 1-sheeted whenever that projection is a simplicial complex.
   /// The value type is Point, or std::pair<Point, Info> with a vertex base that has `info()`
@@ -378,7 +373,7 @@ public:
   bool convert_to_1_sheeted_covering() {
     if (is_1_cover()) return true;
     if (number_of_vertices() == 0) return false;
-    return covering_.try_convert_to_1_sheet(*this);
+    return covering_.try_convert_to_1_sheet(core());
   }
 
   // ---- Removal and motion (doc/dynamic.md) ----------------------------------------------
@@ -389,13 +384,13 @@ public:
   /// would break the simplicial complex goes back to the covering (invalidating cell handles);
   /// otherwise it invalidates the cells of v's star. Other vertex handles stay valid. After a
   /// removal, is_1_cover_guaranteed() is false (Lemma 4 only covers supersets): later
-  /// insertions are checked. Strong guarantee: if it throws (std::bad_alloc, or an exact
+  /// insertions are verified. Strong guarantee: if it throws (std::bad_alloc, or an exact
   /// predicate), the triangulation is unchanged (a failure in the optional switch to 1 sheet
   /// afterwards is absorbed).
   void remove(Vertex_handle v);
 
   /// Removes the vertices of a range of Vertex_handles (duplicates allowed); returns how many
-  /// were removed. If the result is in the covering, the Theorem 2 test is tried at the end.
+  /// were removed. If the result is in the covering, the simplicial-complex test (Theorem 2) is tried at the end.
   /// Each removal is atomic: if one throws, the removals before it (in the order of the
   /// vertices' addresses) are done, and the triangulation is valid.
   template <class InputIterator>
@@ -412,7 +407,7 @@ public:
 
   /// Bulk update for a time step: moves each vertex of a range of std::pair<Vertex_handle,
   /// Point> to its point (wrapped as in move_point; a vertex named twice goes to its last
-  /// target), reusing what is still valid. All points are checked first (std::invalid_argument,
+  /// target), reusing what is still valid. All points are validated first (std::invalid_argument,
   /// nothing changed; in 1 sheet also for a handle that is not a vertex of this triangulation).
   /// In 1 sheet, all points are moved in place; the vertices of cells that turned over are
   /// moved back until every cell is positively oriented; the facets that are no longer locally
@@ -448,14 +443,14 @@ public:
   /// Puts the cells in a spatial order in memory (the Morton order of their vertex 0 on a
   /// 1024³ grid over the domain). Insertion leaves neighbouring cells far apart in memory;
   /// sorted, they mostly lie within a few pages of each other, and what goes from cell to cell
-  /// waits less on memory: at 10^6 points a move_points() time step about 20% faster. Costs
-  /// about a fifth of a range insertion, and the cells' memory twice while it runs: worth it
-  /// before a run of time steps (doc/dynamic.md). The triangulation does not change;
+  /// (a move_points() time step) waits less on memory. Costs a fraction of a range insertion,
+  /// and the cells' memory twice while it runs: worth it before a run of time steps
+  /// (doc/dynamic.md has the figures). The triangulation does not change;
   /// invalidates every cell handle (vertex handles and their info stay). If it throws
   /// (std::bad_alloc, or a cell info's copy), nothing changed.
   void spatially_sort_cells() {
     std::array<double, 3> lo, c;
-    domain_in_double(lo, c);
+    this->domain_in_double(lo, c);
     if (dimension() == 3) internal::sort_cells_spatially(tds_, lo, c);
   }
 
@@ -531,148 +526,55 @@ public:
 
   /// True for the one stored translate of each simplex of the torus that the unique
   /// iterators report (every stored simplex in 1 sheet).
-  bool is_canonical(Cell_handle c) const {
-    if (copies() == 1) return true;
-    const std::array<Offset, 4> k = {get_offset(c, 0), get_offset(c, 1), get_offset(c, 2), get_offset(c, 3)};
-    return internal::is_canonical_lift_set(k.begin(), k.end(), number_of_sheets());
-  }
-  bool is_canonical(const Edge& e) const {
-    if (copies() == 1) return true;
-    const std::array<Offset, 2> k = {get_offset(e.first, e.second), get_offset(e.first, e.third)};
-    return internal::is_canonical_lift_set(k.begin(), k.end(), number_of_sheets());
-  }
-  bool is_canonical(const Facet& f) const {
-    if (copies() == 1) return true;
-    std::array<Offset, 3> k;
-    for (int j = 1; j < 4; ++j) k[j - 1] = get_offset(f.first, (f.second + j) & 3);
-    return internal::is_canonical_lift_set(k.begin(), k.end(), number_of_sheets());
-  }
+  using Core::is_canonical;
 
-  // ---- Checking -------------------------------------------------------------------------
-
-  /// Full check, exact: the data structure, positive orientation of every cell, consistent
+  /// The full validity test, exact: the data structure, positive orientation of every cell, consistent
   /// offsets across every facet, the (perturbed) empty-sphere property across every facet, the
   /// covering's bookkeeping, and in 1 sheet the simplicial-complex property.
   bool is_valid(bool verbose = false) const;
 
 private:
-  friend class internal::Covering_space<Self>;
-  friend struct internal::Triangulation_io<Self>;
-  friend class internal::Vertex_removal<Self>;
-  friend class internal::Flip_repair<Self>;
+  template <class G, class T> friend std::ostream& operator<<(std::ostream&, const Periodic_3_Delaunay_triangulation_3<G, T>&);
+  template <class G, class T> friend std::istream& operator>>(std::istream&, Periodic_3_Delaunay_triangulation_3<G, T>&);
 
+  Core& core() { return *this; }
+  const Core& core() const { return *this; }
   size_type copies() const { return size_type(covering_.copies()); }
   void init_tds() {
     tds_.set_dimension(-2); // 3 from the first point on
     covering_.reset(gt_.covering_sheets());
-    reset_grid();
+    this->reset_grid();
   }
-  // The domain's lower corner and edge lengths in double (for the grid and the cell sort).
-  void domain_in_double(std::array<double, 3>& lo, std::array<double, 3>& c) const {
-    for (int a = 0; a < 3; ++a) {
-      lo[std::size_t(a)] = CGAL::to_double(domain().min_coord(a));
-      c[std::size_t(a)] = CGAL::to_double(domain().max_coord(a) - domain().min_coord(a));
-    }
-  }
-  void reset_grid() {
-    grid_.clear();
-    std::array<double, 3> lo, c;
-    domain_in_double(lo, c);
-    grid_.set_domain(lo, c);
-  }
-  void forget_hints() { std::fill(last_copies_.begin(), last_copies_.end(), Vertex_handle()); }
-  void refill_grid() {
-    reset_grid();
-    grid_.reserve_for(number_of_vertices(), Grid::most_per_bucket_unhinted, tds_.vertices_begin(), tds_.vertices_end());
-  }
-  void relink_copies();
 
-  Point checked_point(const Point& p, std::size_t index_in_range) const;
-  Vertex_handle insert_checked(const Point& q, Cell_handle hint);
+  // Insertion (internal/Periodic_3_Delaunay_triangulation_3_insert.h).
+  Vertex_handle insert_validated(const Point& q, Cell_handle hint);
   Vertex_handle insert_located(const Point& q, Cell_handle hint);
   template <class InputIterator, class Progress>
   std::ptrdiff_t insert_range(InputIterator first, InputIterator last, Progress& progress);
+  template <class Info, class Progress>
+  class Range_insertion; // internal/Range_insertion.h
   Vertex_handle insert_first(const Point& q);
   static const std::vector<std::array<int, 4>>& lattice_cube_cut();
-  bool build_scaffold(std::vector<Vertex_handle>& dummies);
-  bool remove_scaffold(std::vector<Vertex_handle>& dummies, bool last);
-  Vertex_handle build_first_lattice(const Point& q, const internal::Sheets& h, int n);
   void build_lattice_cells(const std::vector<Vertex_handle>& vertex, const internal::Sheets& h);
+  Vertex_handle build_first_lattice(const Point& q, const internal::Sheets& h, int n);
   Vertex_handle insert_in_covering(const Point& q, Cell_handle hint);
-  void leave_covering_if_possible();
-
-  // The walk and the Bowyer–Watson steps, in the frame of a cell's stored offsets.
-  Offset frame_shift(Cell_handle c, int i, Cell_handle n) const {
-    if (((c->offset_word() | n->offset_word()) & internal::cell_offsets_field()) == 0)
-      return Offset(); // the common case, inline: neither cell wraps around the torus
-    return wrapped_frame_shift(c, i, n);
-  }
-  Offset wrapped_frame_shift(Cell_handle c, int i, Cell_handle n) const;
-  Offset lift_near(const Point& q, int copy, Cell_handle c, int i) const;
-  Cell_handle walk(const Point& q, Offset& kq, Cell_handle start, Locate_type& lt, int& li,
-                   int& lj) const;
-  bool in_conflict(Cell_handle c, const Point& q, const Offset& kq) const;
-  bool find_conflicts(Cell_handle c, const Point& q, const Offset& kq, bool check);
-  void clear_conflict_marks() noexcept;
-  void unmark_vertices() noexcept;
-
-  // What the replacements of stars changed until they are committed or undone: the insertion
-  // of a point's copies in the covering, a removal, a motion (internal/Tds_journal.h).
-  using Journal = internal::Tds_journal<Vertex_handle, Cell_handle>;
-  Vertex_handle fill_hole(const Point& q, int copy, Vertex_handle original, Journal* journal = nullptr,
-                          Vertex_handle reuse = Vertex_handle());
   void insert_copies(const Point& q, Cell_handle c, const Offset& kq, Vertex_handle reuse);
-  void undo(Journal& journal) noexcept;
-  void commit(Journal& journal) noexcept;
-  Cell_handle grid_start(const Point& q, int& from) const;
-  Cell_handle start_cell(Cell_handle hint) const;
 
-  // Removal and motion (Periodic_3_Delaunay_triangulation_3_dynamic.h).
+  // Removal and motion (internal/Periodic_3_Delaunay_triangulation_3_dynamic.h).
   bool replace_original(Vertex_handle v, const Point* q, bool may_lift = true);
   bool replace_in_1_sheet(Vertex_handle v, const Point* q);
   void replace_in_covering(Vertex_handle v, const Point* q);
   Cell_handle start_of_motion(Vertex_handle v, const Point& q) const;
   void stored_copies(Vertex_handle v, std::vector<Vertex_handle>& out) const;
-  bool is_positively_oriented(Cell_handle c) const;
   void move_one_by_one(std::vector<std::pair<Vertex_handle, Point>>& moves);
   bool rebuild_keeping_vertices(const std::vector<Vertex_handle>& verts, const std::vector<Point>& new_point,
                                 const std::vector<char>& moved, const std::vector<std::size_t>& rank);
-  internal::Vertex_removal<Self> remover_;
-  internal::Flip_repair<Self> flips_;
+
+  // The workers, each with its own scratch state.
+  internal::Star_builder<Core> builder_;
+  internal::Vertex_removal<Core> remover_;
+  internal::Flip_repair<Core> flips_;
   Motion_statistics motion_statistics_;
-
-  Geom_traits gt_;
-  Tds tds_;
-  internal::Covering_space<Self> covering_;
-  size_type next_projection_test_ = 2;
-  std::vector<Vertex_handle> last_copies_ = std::vector<Vertex_handle>(27); // hints: the copies of the last point
-  std::vector<Vertex_handle> new_copies_; // the copies of the point being inserted
-  using Grid = internal::Vertex_grid<Vertex_handle>;
-  Grid grid_; // hints for calls without one
-
-  // Buffers reused by every insertion (no allocation per conflict search once warm).
-  struct Boundary_facet {
-    Cell_handle cell; // in conflict
-    int index;        // its neighbour there is not
-    Offset query_lift; // the new point's lift in the frame of `cell`
-  };
-  std::vector<Cell_handle> conflicts_;
-  std::vector<Offset> conflict_lift_; // the query's lift in each conflict cell's frame
-  std::vector<Cell_handle> boundary_cells_;
-  std::vector<Offset> boundary_lift_;
-  std::vector<Boundary_facet> boundary_;
-  std::vector<Cell_handle> new_cells_;
-  std::vector<Vertex_handle> marked_vertices_;
-  std::vector<Offset> vertex_lift_;
-  struct Edge_slot {
-    std::uint32_t stamp = 0;
-    int index = 0;
-    Cell_handle cell;
-  };
-  std::vector<Vertex_handle> hole_vertices_; // the boundary vertices of the current hole
-  std::vector<Edge_slot> edge_slots_;        // their edges, stamped by insertion
-  std::uint32_t edge_stamp_ = 0;
-  Journal journal_;
 };
 
 /// Writes the domain, the covering state, the points and the cells with their offsets.
@@ -685,7 +587,9 @@ std::istream& operator>>(std::istream& is, Periodic_3_Delaunay_triangulation_3<G
 
 } // namespace p3dt
 
-#include <p3dt/internal/Periodic_3_Delaunay_triangulation_3_impl.h>
+#include <p3dt/internal/Periodic_3_Delaunay_triangulation_3_insert.h>
+#include <p3dt/internal/Range_insertion.h>
+#include <p3dt/internal/Periodic_3_Delaunay_triangulation_3_queries.h>
 #include <p3dt/internal/Periodic_3_Delaunay_triangulation_3_dynamic.h>
 #include <p3dt/internal/Triangulation_io.h>
 

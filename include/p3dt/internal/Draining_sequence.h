@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: MIT
 //
 // The sorted copy of a range insertion's input, held in blocks that are freed as soon as their
-// points are in. A range insertion copies its points (they are checked and spatially sorted
+// points are in. A range insertion copies its points (they are validated and spatially sorted
 // before the first change); held whole to the end, that copy would add 24 bytes per point to
 // the peak memory, on top of a triangulation of about 500 bytes per point. Freed block by block,
 // the memory of the points already in goes back to the allocator while the cells grow, so the

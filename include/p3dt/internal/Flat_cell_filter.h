@@ -126,8 +126,7 @@ public:
 
 private:
   // The rest of set(): what the queries share. Inlined by force: GCC keeps it a call (two
-  // set()s use it), and in the pass, where it runs once per cell, the call cost 15% (10^6
-  // points, 0.41 -> 0.34 s).
+  // set()s use it), and the bulk update's pass runs it once per cell.
   P3DT_ALWAYS_INLINE void finish() {
     double bc[3], ca[3], ab[3];
     cross(b_, c_, bc);

@@ -11,7 +11,7 @@
 //  * 2→3 when the segment de crosses the triangle abc: the cells abde, bcde, cade replace them;
 //  * 3→2 when de passes beyond one edge, say ab, and ab has exactly three cells abcd, abce,
 //    abde: the cells acde, bcde replace them.
-// Every new cell is checked positively oriented with the exact lifted predicates before
+// Every new cell is tested positively oriented with the exact lifted predicates before
 // anything changes, so the cells always tile the torus. Each flip replaces the upper side of
 // the lifted five points by the lower one, so flipping ends; in 3D it may end with a facet that
 // is not locally Delaunay and cannot be flipped (its flip needs a 4→4 flip or an edge of degree
@@ -34,6 +34,7 @@
 #include <p3dt/internal/Cache_hints.h>
 #include <p3dt/internal/Flat_cell_filter.h>
 #include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Simplicial_complex_test.h>
 #include <p3dt/internal/Tds_access.h>
 #include <p3dt/internal/Tds_journal.h>
 
@@ -50,13 +51,14 @@
 namespace p3dt {
 namespace internal {
 
-template <class Tr>
+/// Over the engine's Triangulation_core `Core`.
+template <class Core>
 class Flip_repair {
 public:
-  using Tds = typename Tr::Triangulation_data_structure;
+  using Tds = typename Core::Tds;
   using Vertex_handle = typename Tds::Vertex_handle;
   using Cell_handle = typename Tds::Cell_handle;
-  using Point = typename Tr::Point;
+  using Point = typename Core::Point;
 
   struct Statistics {
     std::size_t flips_23 = 0, flips_32 = 0;
@@ -79,20 +81,6 @@ public:
   }
   const Statistics& statistics() const { return stats_; }
 
-  /// Whether the facet i of c is locally Delaunay: the vertex of the neighbour across it lies
-  /// outside c's perturbed circumsphere.
-  static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i) {
-    const Cell_handle n = c->neighbor(i);
-    return is_locally_delaunay(tr, c, i, n, mirror_index(n, c));
-  }
-  /// The same, for a facet whose other side is known: n = c->neighbor(i), c = n->neighbor(mi).
-  static bool is_locally_delaunay(const Tr& tr, Cell_handle c, int i, Cell_handle n, int mi) {
-    // The lift of that vertex in c's frame (zero, without unpacking, when neither cell wraps).
-    const bool flat = ((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0;
-    const Offset kq = flat ? Offset() : tr.get_offset(n, mi) - tr.frame_shift(c, i, n);
-    return !tr.in_conflict(c, n->vertex(mi)->point(), kq); // the perturbed test has no ties
-  }
-
   /// Records c before its caller changes its offsets, so that undo() restores it too. (A
   /// change of points is the caller's to undo, and to check: made_a_long_edge() does not know
   /// of it.)
@@ -109,7 +97,7 @@ public:
   /// Flips until every queued facet is locally Delaunay (true), or until none of the facets
   /// left can be flipped or `max_flips` flips were made (false: the triangulation is valid but
   /// not Delaunay). Exceptions (memory) leave a valid triangulation that undo() restores.
-  bool run(Tr& tr, std::size_t max_flips) {
+  bool run(Core& tr, std::size_t max_flips) {
     std::size_t flips = 0;
     for (;;) {
       bool progress = false;
@@ -135,7 +123,7 @@ public:
         }
         const std::pair<Cell_handle, int> f = queue_.back();
         queue_.pop_back();
-        if (is_dead(f.first) || is_locally_delaunay(tr, f.first, f.second)) continue;
+        if (is_dead(f.first) || tr.is_locally_delaunay(f.first, f.second)) continue;
         if (!flip(tr, f.first, f.second)) {
           stuck_.push_back(f);
           continue;
@@ -156,24 +144,12 @@ public:
   bool is_stuck() const { return queue_.empty() && !stuck_.empty(); }
   const std::vector<std::pair<Cell_handle, int>>& stuck_facets() const { return stuck_; }
 
-  /// Whether an edge created by a flip joins two vertices that another edge joins with a
-  /// different relative lift (a 2-cycle: the projection is no longer a simplicial complex).
-  /// The moved points' old edges formed a simplicial complex, so only the new edges can.
-  bool created_a_two_cycle(const Tr& tr) {
-    std::vector<Cell_handle> star;
-    for (const New_edge& e : new_edges_) {
-      star.clear();
-      tr.tds().incident_cells(e.u, std::back_inserter(star));
-      bool seen = false;
-      Offset first;
-      for (const Cell_handle& c : star) {
-        if (!c->has_vertex(e.w)) continue;
-        const Offset d = tr.get_offset(c, c->index(e.w)) - tr.get_offset(c, c->index(e.u));
-        if (seen && d != first) return true;
-        seen = true;
-        first = d;
-      }
-    }
+  /// Whether an edge created by a flip closes a 1- or 2-cycle (the projection is no longer a
+  /// simplicial complex): the star of one end of each new edge is tested. The moved points'
+  /// old edges formed a simplicial complex, so only the new edges can.
+  bool created_a_cycle(const Core& tr) {
+    for (const New_edge& e : new_edges_)
+      if (!star_test_.star_is_simplicial(tr, e.u)) return true;
     return false;
   }
 
@@ -184,7 +160,7 @@ public:
   bool made_a_long_edge() const { return made_long_edge_; }
 
   /// Puts every recorded cell back and deletes the cells the flips created. No allocation.
-  void undo(Tr& tr) noexcept {
+  void undo(Core& tr) noexcept {
     for (const Record& r : journal_) {
       for (int j = 0; j < 4; ++j) {
         r.cell->set_vertex(j, r.vertex[std::size_t(j)]);
@@ -193,15 +169,15 @@ public:
       r.cell->set_offset_word(r.word);
     }
     mend_links();
-    for (const Cell_handle& c : created_) tr.tds_.delete_cell(c);
+    for (const Cell_handle& c : created_) tr.tds().delete_cell(c);
     // The vertices' incident cells (a rare path: one pass over all cells).
-    for (auto c = tr.tds_.cells_begin(); c != tr.tds_.cells_end(); ++c)
+    for (auto c = tr.tds().cells_begin(); c != tr.tds().cells_end(); ++c)
       for (int j = 0; j < 4; ++j) c->vertex(j)->set_cell(c);
     start();
   }
 
   /// Deletes the cells the 3→2 flips dropped (and not reused): the flips are final.
-  void commit(Tr& tr) noexcept {
+  void commit(Core& tr) noexcept {
     for (const Record& r : journal_)
       if (!is_dead(r.cell)) unmark(r.cell);
     commit_created_and_dead(tr);
@@ -229,10 +205,10 @@ private:
   static void mark(Cell_handle c) { c->set_offset_word(c->offset_word() | recorded_bit); }
   static void unmark(Cell_handle c) { c->set_offset_word(c->offset_word() & ~recorded_bit); }
 
-  void commit_created_and_dead(Tr& tr) noexcept {
+  void commit_created_and_dead(Core& tr) noexcept {
     for (const Cell_handle& c : created_)
       if (!is_dead(c)) unmark(c);
-    for (const Cell_handle& c : dead_) tr.tds_.delete_cell(c);
+    for (const Cell_handle& c : dead_) tr.tds().delete_cell(c);
     start();
   }
 
@@ -298,12 +274,12 @@ private:
   // Delaunay facet stays so until one of its two cells changes, and every flip tests the
   // outer facets of the cells it makes; the caller queues the facets around a point it moves.
   // (The test may throw, as an exact predicate allocates: the flip is complete by then.)
-  void push_if_bad(const Tr& tr, Cell_handle c, int i, Cell_handle n, int mi) {
-    if (!is_locally_delaunay(tr, c, i, n, mi)) push(c, i);
+  void push_if_bad(const Core& tr, Cell_handle c, int i, Cell_handle n, int mi) {
+    if (!tr.is_locally_delaunay(c, i, n, mi)) push(c, i);
   }
 
   // The flip of the facet i of c, if one applies (false: nothing changed).
-  bool flip(Tr& tr, Cell_handle c, int i) {
+  bool flip(Core& tr, Cell_handle c, int i) {
     const auto& pred = tr.geom_traits().lifted_predicates();
     const Cell_handle n = c->neighbor(i);
     const int mi = mirror_index(n, c);
@@ -320,7 +296,7 @@ private:
     // and cells that do not wrap (all lifts zero), one filter gives the three at once; the
     // exact predicate decides what it cannot.
     std::array<int, 4> filtered = {0, 0, 0, 0};
-    if constexpr (std::is_same<typename Tr::FT, double>::value)
+    if constexpr (std::is_same<typename Core::FT, double>::value)
       if (((c->offset_word() | n->offset_word()) & cell_offsets_field()) == 0)
         filtered = filtered_orientations_with_apex(p, e->point(), i);
     auto exact = [&](int j) {
@@ -346,7 +322,7 @@ private:
   }
 
   // c = (.., d at i, ..), n across facet i with e: three cells c[f := e], f on the facet.
-  bool flip_23(Tr& tr, Cell_handle c, int i, Cell_handle n, const std::array<Offset, 4>& k,
+  bool flip_23(Core& tr, Cell_handle c, int i, Cell_handle n, const std::array<Offset, 4>& k,
                const Offset& ke) {
     std::array<int, 3> f;
     for (int j = 0, t = 0; j < 4; ++j)
@@ -385,7 +361,7 @@ private:
       third = dead_.back();
       dead_.pop_back();
     } else {
-      third = tr.tds_.create_cell();
+      third = tr.tds().create_cell();
       mark(third);
       created_.push_back(third);
     }
@@ -418,7 +394,7 @@ private:
 
   // e beyond the edge (f_k, f_l) of the facet, opposite f_0 = `j0`: if that edge has exactly the
   // three cells c, n and c3 = (d, f_k, f_l, e), they become c[f_k := e] and c[f_l := e].
-  bool flip_32(Tr& tr, Cell_handle c, int i, Cell_handle n, int j0, const std::array<Offset, 4>& k,
+  bool flip_32(Core& tr, Cell_handle c, int i, Cell_handle n, int j0, const std::array<Offset, 4>& k,
                const Offset& ke) {
     const Cell_handle c3 = c->neighbor(j0);
     if (c3 == n || c3 == c) return false;
@@ -500,6 +476,7 @@ private:
   std::vector<Record> journal_;
   std::vector<Cell_handle> created_, dead_;
   std::vector<New_edge> new_edges_;
+  Simplicial_complex_test<Vertex_handle, Cell_handle> star_test_;
   Statistics stats_;
   bool made_long_edge_ = false;
 };

@@ -14,6 +14,8 @@
 
 #include <p3dt/internal/Offset_arithmetic.h>
 
+#include <CGAL/enum.h>
+
 #include <array>
 #include <stdexcept>
 #include <utility>

@@ -82,8 +82,8 @@ bool is_canonical_lift_set(OffsetIt first, OffsetIt last, const Sheets& h) {
 // circumscribed ball of a Delaunay cell contains no point of the orbit p + c·Z^3 of any vertex,
 // so its diameter is at most |c| = sqrt(cx² + cy² + cz²). In the covering (h sheets) that is
 // below half the stored period min(h∘c) (doc/cuboid.md), so offsets are 0 or 1; in a guaranteed
-// 1-sheeted torus it is below c_min/2, so they are 0 or 1 too; in a checked 1-sheeted cube they
-// never exceed 2. Only a checked 1-sheeted elongated cuboid can produce a larger one: such an
+// 1-sheeted torus it is below c_min/2, so they are 0 or 1 too; in a verified 1-sheeted cube they
+// never exceed 2. Only a verified 1-sheeted elongated cuboid can produce a larger one: such an
 // insertion or switch is refused (fits_normalized) and the triangulation stays in, or goes back
 // to, the covering. So two bits per axis suffice.
 // ---------------------------------------------------------------------------------------------

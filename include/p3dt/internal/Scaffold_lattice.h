@@ -28,7 +28,7 @@
 //
 // The lattice must be exact: lo + i·c_a/m_a is rounded in floating point, and a rounded lattice is
 // not degenerate in the same way. The scaffold is used only when every coordinate is exact
-// (checked with rationals), as for the usual domains: [0, L)^3 and [−L/2, L/2)^3 with L a
+// (tested with rationals), as for the usual domains: [0, L)^3 and [−L/2, L/2)^3 with L a
 // power of two times an integer of up to 51 bits, e.g. 1, 500, 100.
 #ifndef P3DT_INTERNAL_SCAFFOLD_LATTICE_H
 #define P3DT_INTERNAL_SCAFFOLD_LATTICE_H
@@ -50,8 +50,8 @@ namespace internal {
 constexpr int scaffold_per_short_axis = 4;
 /// At most this many dummies (a very elongated cuboid has no scaffold).
 constexpr std::size_t scaffold_max_points = 1024;
-/// Ranges of fewer points start the paper's way, in the covering (measured: below this the
-/// scaffold's removals cost more than the covering phase they save).
+/// Ranges of fewer points start the paper's way, in the covering: below this the scaffold's
+/// removals cost more than the covering phase they save.
 constexpr std::size_t scaffold_min_points = 64;
 /// The dummies are removed after this many points of the range per dummy (4096 in a cube, 16
 /// times more in a 4:4:1 box, whose short period needs that many more points per volume):
@@ -64,12 +64,9 @@ constexpr std::size_t scaffold_points_per_dummy = 64;
 /// least scaffold_points_per_dummy points per dummy), the triangulation lifts into the
 /// covering and the dummies left are removed there, if it then holds at most this many cells
 /// (about 300 MB); otherwise, and for shorter ranges, the range starts over in the covering.
-/// The removals in the covering cost about as much as inserting 1000-2000 points there (a
-/// 64-point cluster: 0.34 s lifted, 0.022 s started over). Measured on lone clusters in a
-/// cube: 0.68 s lifted against 1.24 s started over at 5000 points (the result stays in the
-/// covering; with a few dozen uniform points around the cluster 0.3-0.5 s against 0.8-1.3 s),
-/// 1.22 against 1.48 s at 10 000, 2.2 against 1.1 s at 22 000 (whose start over leaves the
-/// covering early), and 5.2 against 1.4 s at 60 000, which the limit leaves to the start over.
+/// The removals in the covering cost about as much as inserting 1000-2000 points there: the
+/// lift pays for lone clusters of a few thousand points, the start over for larger ones (which
+/// leave the covering early), and the limit sits between (doc/performance.md).
 constexpr std::size_t scaffold_lift_max_cells = std::size_t(1) << 22;
 
 /// The scaffold's coordinates along each axis, x[a][i] = lo[a] + i·c[a]/m_a for i < m_a; false

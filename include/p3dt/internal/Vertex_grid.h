@@ -4,8 +4,7 @@
 // Where to start a walk when the caller gives no hint: a regular grid over the domain whose
 // buckets each remember one vertex inserted there, the one nearest to the bucket's centre (a
 // query anywhere in the bucket is then closer to it on average than to a random vertex of the
-// bucket: 7.7 walking steps instead of 9.4 for 10^6 points inserted one by one in random
-// order). A walk from that vertex is short, so one-by-one insertion in random order and point
+// bucket, so the walks are shorter). A walk from that vertex is short, so one-by-one insertion in random order and point
 // location cost O(1) walking steps on reasonable inputs without a Delaunay hierarchy. The grid
 // is a contiguous array (no map), rebuilt with about 4 vertices per bucket when they become
 // more than 8 per bucket (32 while the caller gives hints), and only ever holds original

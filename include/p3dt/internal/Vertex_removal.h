@@ -25,6 +25,7 @@
 
 #include <p3dt/internal/Hole_traits.h>
 #include <p3dt/internal/Offset_arithmetic.h>
+#include <p3dt/internal/Simplicial_complex_test.h>
 #include <p3dt/internal/Tds_journal.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -42,13 +43,14 @@
 namespace p3dt {
 namespace internal {
 
-template <class Tr>
+/// Over the engine's Triangulation_core `Core`.
+template <class Core>
 class Vertex_removal {
 public:
-  using Tds = typename Tr::Triangulation_data_structure;
+  using Tds = typename Core::Tds;
   using Vertex_handle = typename Tds::Vertex_handle;
   using Cell_handle = typename Tds::Cell_handle;
-  using K = typename Tr::Geom_traits::Kernel;
+  using K = typename Core::Geom_traits::Kernel;
   using Traits = Hole_traits<K>;
   using Hole_tds = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<Traits>,
                                                         CGAL::Triangulation_cell_base_with_info_3<int, Traits>>;
@@ -64,13 +66,13 @@ public:
   /// guarantee: if it throws, tr and the journal are as they were. x is recorded as a removed
   /// vertex (deleted by the commit) unless `keep_object`: then the caller owns it (a motion).
   /// The link vertices stay available to link_is_simplicial() until the next call.
-  void remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep_object, Journal& journal);
+  void remove_stored_vertex(Core& tr, Vertex_handle x, bool keep_object, Journal& journal);
 
   /// Theorem 2 around the link of the last removal (1 sheet): no two edges join the same two
   /// vertices with different relative lifts. All new edges join link vertices, so this is the
   /// only place a 2-cycle can appear. Reads the live cells only (it may run before the commit,
   /// and after an insertion that followed the removal); changes nothing, even if it throws.
-  bool link_is_simplicial(const Tr& tr);
+  bool link_is_simplicial(const Core& tr);
 
   /// The cells the last removal created.
   const std::vector<Cell_handle>& new_cells() const { return created_; }
@@ -84,9 +86,13 @@ private:
     bool operator<(const Boundary_facet& b) const { return key < b.key; }
   };
 
-  void plan(Tr& tr, Vertex_handle x);
+  void plan(Core& tr, Vertex_handle x);
+  void gather_star_and_link(const Core& tr, Vertex_handle x, Offset& frame);
+  void triangulate_link(const Core& tr, Vertex_handle x);
+  void create_hole_cells(Core& tr, const Offset& frame);
+  void glue_hole_cells();
 
-  Hole_dt& hole(const Tr& tr) {
+  Hole_dt& hole(const Core& tr) {
     const auto& pred = tr.geom_traits().lifted_predicates();
     if (!hole_ || hole_->geom_traits().predicates().edge_lengths() != pred.edge_lengths())
       hole_ = std::make_unique<Hole_dt>(Traits(pred));
@@ -125,19 +131,11 @@ private:
   std::vector<Boundary_facet> boundary_;
   std::vector<Cell_handle> created_;
   std::vector<typename Hole_dt::Cell_handle> kept_;
-  struct Neighbour {
-    const void* w;
-    Offset d;
-    bool operator<(const Neighbour& n) const {
-      return w != n.w ? std::less<const void*>()(w, n.w) : d < n.d;
-    }
-  };
-  std::vector<Neighbour> neighbours_;
-  std::vector<Cell_handle> around_;
+  Simplicial_complex_test<Vertex_handle, Cell_handle> star_test_;
 };
 
-template <class Tr>
-void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep_object, Journal& journal) {
+template <class Core>
+void Vertex_removal<Core>::remove_stored_vertex(Core& tr, Vertex_handle x, bool keep_object, Journal& journal) {
   star_.clear();
   link_.clear();
   link_lift_.clear();
@@ -149,7 +147,7 @@ void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep
   } catch (...) {
     for (const Cell_handle& c : star_) c->tds_data().clear();
     for (const Vertex_handle& u : link_) u->scratch() = -1;
-    for (const Cell_handle& nc : created_) tr.tds_.delete_cell(nc);
+    for (const Cell_handle& nc : created_) tr.tds().delete_cell(nc);
     created_.clear();
     hole_.reset(); // a CGAL insertion that threw may have left it half-built
     throw;
@@ -167,11 +165,11 @@ void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep
   for (const Cell_handle& nc : created_)
     for (int i = 0; i < 4; ++i) nc->vertex(i)->set_cell(nc);
   for (const Cell_handle& c : star_) {
-    tr.covering_.cell_deleted(c);
+    tr.covering().cell_deleted(c);
     journal.replaced.push_back(c);
   }
   for (const Cell_handle& nc : created_) {
-    tr.covering_.count_cell(nc);
+    tr.covering().count_cell(nc);
     journal.created.push_back(nc);
   }
   if (!keep_object) journal.removed_vertices.push_back(x);
@@ -180,17 +178,21 @@ void Vertex_removal<Tr>::remove_stored_vertex(Tr& tr, Vertex_handle x, bool keep
 // Steps 1-4: everything that can throw. Changes only marks (the star's, cleared before the
 // return; the link vertices' scratch numbers, cleared in step 5) and new cells, which are
 // linked to the outside from their side only.
-template <class Tr>
-void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
-  Tds& tds = tr.tds_;
-  const Sheets h = tr.number_of_sheets();
-  const auto& pred = tr.geom_traits().lifted_predicates();
+template <class Core>
+void Vertex_removal<Core>::plan(Core& tr, Vertex_handle x) {
+  Offset frame; // x's lift in the first star cell: the new cells' frame
+  gather_star_and_link(tr, x, frame);
+  triangulate_link(tr, x);
+  create_hole_cells(tr, frame);
+  glue_hole_cells();
+}
 
-  // 1. The star (breadth-first over the facets through x) and the link. Each cell and vertex
-  // is recorded before it is marked, so that the caller can always clear the marks.
+// 1. The star (breadth-first over the facets through x) and the link. Each cell and vertex is
+// recorded before it is marked, so that the caller can always clear the marks.
+template <class Core>
+void Vertex_removal<Core>::gather_star_and_link(const Core& tr, Vertex_handle x, Offset& frame) {
   star_.push_back(x->cell());
   x->cell()->tds_data().mark_in_conflict();
-  Offset frame; // x's lift in the first star cell: the new cells' frame
   for (std::size_t n = 0; n < star_.size(); ++n) {
     const Cell_handle c = star_[n];
     const int ix = c->index(x);
@@ -222,8 +224,13 @@ void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
   }
   for (const Cell_handle& c : star_) c->tds_data().clear();
   std::sort(boundary_.begin(), boundary_.end());
+}
 
-  // 2. The Delaunay triangulation of the lifted link.
+// 2. The Delaunay triangulation of the lifted link; 3. its cells in conflict with x (at lift 0,
+// perturbed): the new cells of the hole, numbered in their info (-1 for the others).
+template <class Core>
+void Vertex_removal<Core>::triangulate_link(const Core& tr, Vertex_handle x) {
+  const auto& pred = tr.geom_traits().lifted_predicates();
   Hole_dt& dt = hole(tr);
   typename Hole_dt::Vertex_handle last;
   for (std::size_t i = 0; i < link_.size(); ++i) {
@@ -232,8 +239,6 @@ void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
     last = dt.insert(p, last == typename Hole_dt::Vertex_handle() ? typename Hole_dt::Cell_handle()
                                                                    : last->cell());
   }
-
-  // 3. Its cells in conflict with x (at lift 0, perturbed): the new cells of the hole.
   kept_.clear();
   const Offset zero;
   for (auto d = dt.finite_cells_begin(); d != dt.finite_cells_end(); ++d) {
@@ -252,9 +257,13 @@ void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
   }
   for (auto d = dt.all_cells_begin(); d != dt.all_cells_end(); ++d)
     if (dt.is_infinite(d)) d->info() = -1;
+}
 
-  // 4. The new cells: offsets from the lifts frame + r_u, split into copy and offset; their
-  // long edges; their links to each other and to the outside.
+// 4. The new cells: offsets from the lifts frame + r_u, split into copy and offset; their long
+// edges.
+template <class Core>
+void Vertex_removal<Core>::create_hole_cells(Core& tr, const Offset& frame) {
+  const Sheets& h = tr.covering().sheets();
   created_.reserve(kept_.size());
   for (const auto& d : kept_) {
     std::array<Vertex_handle, 4> w;
@@ -265,11 +274,16 @@ void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
       Offset zeta;
       split(frame + link_lift_[std::size_t(u)], h, zeta, o[std::size_t(i)]);
     }
-    const Cell_handle nc = tds.create_cell(w[0], w[1], w[2], w[3]);
+    const Cell_handle nc = tr.tds().create_cell(w[0], w[1], w[2], w[3]);
     created_.push_back(nc);
     nc->set_offsets(o);
-    tr.covering_.prepare_cell(tr, nc);
+    tr.covering().prepare_cell(tr, nc);
   }
+}
+
+// 4. (cont.) Their links to each other and to the outside, through the sorted boundary keys.
+template <class Core>
+void Vertex_removal<Core>::glue_hole_cells() {
   std::size_t matched = 0;
   for (std::size_t n = 0; n < kept_.size(); ++n) {
     const auto& d = kept_[n];
@@ -297,52 +311,15 @@ void Vertex_removal<Tr>::plan(Tr& tr, Vertex_handle x) {
     throw std::logic_error("p3dt: internal error: a removal's new cells do not fill the hole");
 }
 
-template <class Tr>
-bool Vertex_removal<Tr>::link_is_simplicial(const Tr& tr) {
+template <class Core>
+bool Vertex_removal<Core>::link_is_simplicial(const Core& tr) {
   // Two edges between the same vertices differ by a nonzero lattice vector, so one of them is
   // at least c/2 long, and a loop at least c: with no edge of length >= c/√6 left (exact
   // counts, kept outside the guaranteed mode) there is no cycle of length 1 or 2.
-  if (tr.covering_.mode() == Covering_mode::one_sheet_checked && tr.covering_.long_edge_incidences() == 0)
+  if (tr.covering().mode() == Covering_mode::one_sheet_verified && tr.covering().long_edge_incidences() == 0)
     return true;
-  for (const Vertex_handle& u : link_) {
-    // The star of u, breadth-first over the facets through u; each neighbour w with its lift
-    // relative to u. A cell is recorded before it is marked, so that the marks can always be
-    // cleared.
-    neighbours_.clear();
-    around_.clear();
-    bool one_cycle = false;
-    try {
-      around_.push_back(u->cell());
-      u->cell()->tds_data().mark_in_conflict();
-      for (std::size_t n = 0; n < around_.size() && !one_cycle; ++n) {
-        const Cell_handle c = around_[n];
-        const int iu = c->index(u);
-        const Offset ku = tr.get_offset(c, iu);
-        for (int j = 0; j < 4 && !one_cycle; ++j) {
-          if (j == iu) continue;
-          if (c->vertex(j) == u) {
-            one_cycle = true;
-            break;
-          }
-          neighbours_.push_back({&*c->vertex(j), tr.get_offset(c, j) - ku});
-          const Cell_handle nb = c->neighbor(j);
-          if (!nb->tds_data().is_in_conflict()) {
-            around_.push_back(nb);
-            nb->tds_data().mark_in_conflict();
-          }
-        }
-      }
-    } catch (...) {
-      for (const Cell_handle& a : around_) a->tds_data().clear();
-      throw;
-    }
-    for (const Cell_handle& a : around_) a->tds_data().clear();
-    if (one_cycle) return false;
-    std::sort(neighbours_.begin(), neighbours_.end());
-    for (std::size_t e = 1; e < neighbours_.size(); ++e)
-      if (neighbours_[e].w == neighbours_[e - 1].w && neighbours_[e].d != neighbours_[e - 1].d)
-        return false; // a 2-cycle
-  }
+  for (const Vertex_handle& u : link_)
+    if (!star_test_.star_is_simplicial(tr, u)) return false;
   return true;
 }
 

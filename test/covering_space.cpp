@@ -9,6 +9,7 @@
 //    nothing;
 //  * every cell's long-edge mask and the total equal an exact count (6|d|² ≥ c_min², rationals)
 //    in the covering of a cube and of a cuboid and in a verified 1-sheet triangulation.
+#include "support/core_helpers.h"
 #include "support/p3dt_helpers.h"
 
 #include <p3dt/internal/Covering_space.h>
@@ -38,23 +39,8 @@ void load(const T& t, Core& core) {
   p3dt::internal::Triangulation_io<Core>::read(s, core);
 }
 
-// The torus cells of the stored cells (lifts from the core), each class stored copies() times.
 Canonical_triangulation canonical(const Core& core, const Point_ids<>& id) {
-  std::map<Canonical_cell, std::size_t> count;
-  for (auto c = core.tds().cells_begin(); c != core.tds().cells_end(); ++c) {
-    Canonical_cell cell;
-    for (int j = 0; j < 4; ++j) {
-      const Offset k = core.get_offset(c, j);
-      cell[std::size_t(j)] = Periodic_vertex{id(c->vertex(j)->point()), Int3{k[0], k[1], k[2]}};
-    }
-    ++count[canonicalize(cell)];
-  }
-  std::vector<Canonical_cell> cells;
-  for (const auto& e : count) {
-    EXPECT_EQ(e.second, core.copies()) << "a torus cell is not stored once per sheet: " << e.first;
-    cells.push_back(e.first);
-  }
-  return sorted_unique(cells);
+  return canonical_core_cells(core, id);
 }
 
 ::testing::AssertionResult valid_core(const Core& core) {

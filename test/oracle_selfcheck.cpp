@@ -64,7 +64,7 @@ Cgal_result cgal_periodic(const std::vector<Point_3>& pts, const std::array<doub
 }
 
 // Short description of how two canonical triangulations differ.
-std::string difference(const Canonical_triangulation& x, const Canonical_triangulation& y) {
+std::string cell_difference(const Canonical_triangulation& x, const Canonical_triangulation& y) {
   std::vector<Canonical_cell> only_x, only_y;
   std::set_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(only_x));
   std::set_difference(y.begin(), y.end(), x.begin(), x.end(), std::back_inserter(only_y));
@@ -98,7 +98,7 @@ void compare_random_sets(const std::array<double, 3>& a, double c, std::uint32_t
               << (cgal.one_cover ? "1-sheeted" : "27-sheeted") << ", " << cgal.stored_cells << " stored cells, "
               << cgal.cells.size() << " torus cells" << std::endl;
     if (!rep.retry_reason.empty()) std::cout << "    (L=1 failed: " << rep.retry_reason << ")" << std::endl;
-    EXPECT_TRUE(oracle == cgal.cells) << difference(oracle, cgal.cells);
+    EXPECT_TRUE(oracle == cgal.cells) << cell_difference(oracle, cgal.cells);
   }
 }
 
@@ -127,7 +127,7 @@ TEST(OracleSelfCheck, CubicGridDegenerate) {
     std::cout << "  grid 4^3, a=" << a[0] << ", c=" << c << ": oracle " << oracle.size() << " torus cells (L="
               << rep.L << "); CGAL " << (cgal.one_cover ? "1-sheeted" : "27-sheeted") << ", " << cgal.cells.size()
               << " torus cells; CGAL " << (oracle == cgal.cells ? "AGREES" : "DIFFERS") << " with the oracle";
-    if (oracle != cgal.cells) std::cout << " (" << difference(oracle, cgal.cells) << ")";
+    if (oracle != cgal.cells) std::cout << " (" << cell_difference(oracle, cgal.cells) << ")";
     std::cout << std::endl;
   }
 }

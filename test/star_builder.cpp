@@ -9,6 +9,7 @@
 //  * with the check (a verified 1-sheet triangulation), it refuses exactly the points whose
 //    insertion would leave a projection that is not a simplicial complex (the oracle's verdict),
 //    and leaves no mark then.
+#include "support/core_helpers.h"
 #include "support/p3dt_helpers.h"
 
 #include <p3dt/internal/Star_builder.h>
@@ -48,24 +49,8 @@ std::string stream_of(const T& t) {
   p3dt::internal::is_valid_triangulation(core, true);
   return ::testing::AssertionFailure() << "invalid (see stderr)";
 }
-// The torus cells of the stored cells (lifts from the core), each class stored copies() times.
 Canonical_triangulation canonical(const Core& core, const std::vector<Point_3>& pts) {
-  const Point_ids<> id(pts);
-  std::map<Canonical_cell, std::size_t> count;
-  for (auto c = core.tds().cells_begin(); c != core.tds().cells_end(); ++c) {
-    Canonical_cell cell;
-    for (int j = 0; j < 4; ++j) {
-      const Offset k = core.get_offset(c, j);
-      cell[std::size_t(j)] = Periodic_vertex{id(c->vertex(j)->point()), Int3{k[0], k[1], k[2]}};
-    }
-    ++count[canonicalize(cell)];
-  }
-  std::vector<Canonical_cell> cells;
-  for (const auto& e : count) {
-    EXPECT_EQ(e.second, core.copies()) << "a torus cell is not stored once per sheet: " << e.first;
-    cells.push_back(e.first);
-  }
-  return sorted_unique(cells);
+  return canonical_core_cells(core, Point_ids<>(pts));
 }
 
 // The stored cells whose circumsphere holds q + t strictly, for some t ≡ zeta (mod h) (the

@@ -315,7 +315,8 @@ TEST(Covering, SingleInsertionsAfterCheckedOneSheet) {
   for (const Domain& d : {unit_cube, big_cube}) {
     Census ignored;
     const auto sc_sets = census(d, ignored, false);
-    for (std::size_t s = 0; s < sc_sets.size() && s < 3; ++s) {
+    const std::size_t sets = scaled(3, 1);  // starting states per domain, at least one
+    for (std::size_t s = 0; s < sc_sets.size() && s < sets; ++s) {
       for (int strategy = 0; strategy < 2; ++strategy) {
         SCOPED_TRACE(d.name() + ", SC set #" + std::to_string(s) + (strategy ? ", largest balls" : ", random"));
         std::vector<Point_3> pts = sc_sets[s];

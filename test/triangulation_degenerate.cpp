@@ -57,11 +57,12 @@ Canonical_triangulation check_triangulation(const T& t, const Degenerate_set& s,
   return form;
 }
 
-// Five shuffled insertion orders, each inserted one by one and as a range. Checking
-// is_valid() after every single insertion costs O(n) per insertion (and 27 times more in the
-// covering, with exact arithmetic on degenerate sets), so it is done for the first order; the
-// other orders are checked in full once complete.
-void check_degenerate_set(const Degenerate_set& s, int orders = 5) {
+// Five shuffled insertion orders (at least two under P3DT_TEST_SCALE: the first and one
+// other), each inserted one by one and as a range. Checking is_valid() after every single
+// insertion costs O(n) per insertion (and 27 times more in the covering, with exact arithmetic
+// on degenerate sets), so it is done for the first order; the other orders are checked in full
+// once complete.
+void check_degenerate_set(const Degenerate_set& s, int orders = int(scaled(5, 2))) {
   SCOPED_TRACE(s.name + " in " + s.domain.name());
   const std::vector<Point_3> ref = distinct_wrapped(s);
   const Point_ids<> ids(ref);

@@ -90,7 +90,8 @@ TEST(Move, OntoAnExistingPointRemovesTheMover) {
 // Random sequences of insertions, removals and moves from few points (the covering) to many
 // (1 sheet) and back, with is_valid() after each operation and the oracle at checkpoints.
 TEST(Move, RandomSequencesThroughBothPhases) {
-  for (std::uint32_t seed : {1u, 2u}) {
+  const std::uint32_t seeds = std::uint32_t(scaled(2, 1));  // random sequences, at least one
+  for (std::uint32_t seed = 1; seed <= seeds; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937 rng(seed);
     Ti t(big_cube.iso());

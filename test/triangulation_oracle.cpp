@@ -24,7 +24,9 @@ using Cgal_traits = CGAL::Periodic_3_Delaunay_triangulation_traits_3<Kernel>;
 using Cgal_triangulation = CGAL::Periodic_3_Delaunay_triangulation_3<Cgal_traits>;
 
 const std::vector<std::size_t> range_sizes = {1, 2, 3, 5, 10, 20, 50, 100, 300, 1000, 3000, 10000};
-const std::vector<std::size_t> one_by_one_sizes = {1, 2, 3, 5, 10, 20, 50, 100, 300, 1000};
+// The largest one-by-one set costs the most (is_valid() after every insertion): under
+// P3DT_TEST_SCALE it keeps at least 500 points, well past the switch to 1 sheet.
+const std::vector<std::size_t> one_by_one_sizes = {1, 2, 3, 5, 10, 20, 50, 100, 300, scaled(1000, 500)};
 
 std::uint32_t seed_of(const Domain& d, std::size_t n) { return (d.a == 0 ? 11000u : 22000u) + std::uint32_t(n); }
 

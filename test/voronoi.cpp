@@ -179,13 +179,16 @@ TEST(Voronoi, NearlyExactGridHasFiniteDoubleVolumes) {
   std::mt19937 g(3);
   std::vector<Point_3> pts;
   const double ulp = std::ldexp(1.0, -51);
+  // 16^3 points; 8^3 when P3DT_TEST_SCALE shrinks the test (a power of two, so that i/side is
+  // exact before the ulp is added).
+  const int side = scaled_side(16, 8) < 16 ? 8 : 16;
   auto x = [&](int i) {
-    double v = i / 16.0 + double(int(g() % 3) - 1) * ulp;
+    double v = i / double(side) + double(int(g() % 3) - 1) * ulp;
     return v < 0 ? v + 1 : v;
   };
-  for (int i = 0; i < 16; ++i)
-    for (int j = 0; j < 16; ++j)
-      for (int k = 0; k < 16; ++k) pts.emplace_back(x(i), x(j), x(k));
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) pts.emplace_back(x(i), x(j), x(k));
   T_index t(unit_cube.iso());
   triangulate_indexed(t, pts);
   ASSERT_TRUE(t.is_valid());

@@ -8,6 +8,7 @@
 #define P3DT_TEST_SUPPORT_P3DT_HELPERS_H
 
 #include "support/oracle.h"
+#include "support/scale.h"
 
 #include <p3dt/Periodic_3_Delaunay_triangulation_3.h>
 

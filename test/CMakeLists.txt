@@ -31,6 +31,17 @@ if(P3DT_TEST_SOURCES)
   target_include_directories(p3dt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(p3dt_tests PRIVATE -Wall -Wextra)
   gtest_discover_tests(p3dt_tests DISCOVERY_TIMEOUT 120)
+  # A unity build: the test files joined into P3DT_TEST_UNITY_JOBS translation units, one per
+  # build job. Each file keeps its names in a namespace of its own, so they join cleanly, and
+  # the CGAL and p3dt templates they share are parsed and instantiated once per unit instead
+  # of once per file. 0 builds one unit per file (quicker to rebuild after editing one test).
+  set(P3DT_TEST_UNITY_JOBS "0" CACHE STRING "Translation units to join the test files into (0: one per file)")
+  list(LENGTH P3DT_TEST_SOURCES p3dt_test_count)
+  if(P3DT_TEST_UNITY_JOBS GREATER 0 AND p3dt_test_count GREATER 1)
+    math(EXPR p3dt_batch "(${p3dt_test_count} + ${P3DT_TEST_UNITY_JOBS} - 1) / ${P3DT_TEST_UNITY_JOBS}")
+    set_target_properties(p3dt_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${p3dt_batch})
+    message(STATUS "p3dt: p3dt_tests as a unity build, ${P3DT_TEST_UNITY_JOBS} units of up to ${p3dt_batch} files")
+  endif()
 else()
   message(STATUS "p3dt: no test/*.cpp sources found, not building p3dt_tests")
 endif()

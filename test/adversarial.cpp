@@ -35,10 +35,12 @@
 #include <thread>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::adversarial_tests {
+
 namespace p3dt_adversarial_test {
 namespace {
-
-using namespace p3dt_test;
 
 using Cgal_traits = CGAL::Periodic_3_Delaunay_triangulation_traits_3<Kernel>;
 using Cgal_triangulation = CGAL::Periodic_3_Delaunay_triangulation_3<Cgal_traits>;
@@ -740,3 +742,5 @@ TEST(Adversarial, StreamRejectsATriangulationListedTwice) {
 
 }  // namespace
 }  // namespace p3dt_adversarial_test
+
+} // namespace p3dt_test::adversarial_tests

@@ -12,9 +12,11 @@
 #include <random>
 #include <vector>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::cell_layout_tests {
 
-using namespace p3dt_test;
+namespace {
 
 TEST(CellLayout, MortonCodeInterleavesTheBits) {
   using p3dt::internal::morton_code;
@@ -137,3 +139,5 @@ TEST(CellLayout, LaterOperationsOnSortedCells) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::cell_layout_tests

@@ -29,9 +29,11 @@
 #include <string>
 #include <vector>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::cuboid_tests {
 
-using namespace p3dt_test;
+namespace {
 
 // ---- Boxes and point sets ----------------------------------------------------------------
 
@@ -365,7 +367,7 @@ TEST(Cuboid, SingleInsertionsAfterCheckedOneSheet) {
       ++start_states;
       ASSERT_TRUE(full_check(t, pts, b, box_oracle(pts, b)));
       std::set<Point_3> present(pts.begin(), pts.end());
-      for (const Point_3& p : random_box_points(20, b, 52000u + std::uint32_t(n))) {
+      for (const Point_3& p : random_box_points(scaled(20, 5), b, 52000u + std::uint32_t(n))) {
         if (!present.insert(p).second) continue;
         const bool one = t.is_1_cover();
         t.insert(p);
@@ -405,3 +407,5 @@ TEST(Cuboid, StreamRoundTrip) {
 }
 
 }  // namespace
+
+} // namespace p3dt_test::cuboid_tests

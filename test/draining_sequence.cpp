@@ -24,9 +24,12 @@
 #include <utility>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::draining_sequence_tests {
+
 namespace {
 
-using namespace p3dt_test;
 using p3dt::internal::Draining_sequence;
 
 template <class Info>
@@ -144,3 +147,5 @@ TEST(DrainingSequence, StartOverAfterTheScaffoldReadsTheCopyAgain) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::draining_sequence_tests

@@ -15,9 +15,11 @@
 #include <numeric>
 #include <random>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::dtfe_tests {
 
-using namespace p3dt_test;
+namespace {
 
 class Dtfe_on_inputs : public ::testing::TestWithParam<Analysis_input> {};
 
@@ -255,3 +257,5 @@ TEST(Dtfe, GridProgressCancels) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::dtfe_tests

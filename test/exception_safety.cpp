@@ -57,9 +57,12 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::exception_safety_tests {
+
 namespace {
 
-using namespace p3dt_test;
 
 // What a triangulation of the torus is, independently of how it is stored.
 struct Snapshot {
@@ -926,3 +929,5 @@ TEST(ExceptionSafety, SpatiallySortCellsWithThrowingCellInfo) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::exception_safety_tests

@@ -14,6 +14,10 @@
 #include <cmath>
 #include <random>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::flat_cell_filter_tests {
+
 namespace {
 
 using Ek = CGAL::Exact_predicates_exact_constructions_kernel;
@@ -303,3 +307,5 @@ TEST(FlatCellFilter, OutOfRangeIsNotDecided) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::flat_cell_filter_tests

@@ -22,6 +22,10 @@
 #include <set>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::hole_traits_tests {
+
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -196,3 +200,5 @@ TEST(HoleTraits, StartInAPlane) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::hole_traits_tests

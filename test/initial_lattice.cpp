@@ -28,6 +28,10 @@
 #include <stdexcept>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::initial_lattice_tests {
+
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -154,3 +158,5 @@ TEST(InitialLattice, RefusesPredicatesWithoutACut) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::initial_lattice_tests

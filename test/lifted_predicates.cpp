@@ -11,6 +11,10 @@
 #include <cmath>
 #include <random>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::lifted_predicates_tests {
+
 namespace {
 
 using Ik = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -165,3 +169,5 @@ TEST(LiftedPredicates, NoLongEdgeCertificatesAreSound) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::lifted_predicates_tests

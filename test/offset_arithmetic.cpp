@@ -20,6 +20,10 @@
 #include <stdexcept>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::offset_arithmetic_tests {
+
 namespace {
 
 namespace pi = p3dt::internal;
@@ -251,3 +255,5 @@ TEST(OffsetArithmetic, EdgeIndexAndOtherTwo) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::offset_arithmetic_tests

@@ -14,9 +14,11 @@
 #include <set>
 #include <tuple>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::oracle_selfcheck_tests {
 
-using namespace p3dt_test;
+namespace {
 
 using P3DT_traits = CGAL::Periodic_3_Delaunay_triangulation_traits_3<Kernel>;
 using P3DT = CGAL::Periodic_3_Delaunay_triangulation_3<P3DT_traits>;
@@ -177,3 +179,5 @@ TEST(OracleSelfCheck, RejectsBadInput) {
 }
 
 }  // namespace
+
+} // namespace p3dt_test::oracle_selfcheck_tests

@@ -22,9 +22,12 @@
 #include <utility>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::scaffold_lattice_tests {
+
 namespace {
 
-using namespace p3dt_test;
 using p3dt::internal::scaffold_min_points;
 // The cube's scaffold has 64 dummies: they go out after this many points of a range.
 const std::size_t scaffold_removal_after = p3dt::internal::scaffold_points_per_dummy * 64;
@@ -258,3 +261,5 @@ TEST(Scaffold, RangeIntoANonEmptyTriangulation) {
 }
 
 }  // namespace
+
+} // namespace p3dt_test::scaffold_lattice_tests

@@ -13,9 +13,12 @@
 #include <set>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::tds_access_tests {
+
 namespace {
 
-using namespace p3dt_test;
 using Cell_handle = T::Cell_handle;
 using Vertex_handle = T::Vertex_handle;
 
@@ -91,3 +94,5 @@ TEST(TdsAccess, Lattice) { // many cospherical points: stars shaped by the pertu
 }
 
 } // namespace
+
+} // namespace p3dt_test::tds_access_tests

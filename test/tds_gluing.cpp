@@ -20,6 +20,10 @@
 #include <string>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::tds_gluing_tests {
+
 namespace {
 
 using Tds = CGAL::Triangulation_data_structure_3<>;
@@ -200,3 +204,5 @@ TEST(TdsGluing, NoCellsNoPairs) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::tds_gluing_tests

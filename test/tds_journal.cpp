@@ -18,6 +18,10 @@
 #include <random>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::tds_journal_tests {
+
 namespace {
 
 using Tds = CGAL::Triangulation_data_structure_3<>;
@@ -123,3 +127,5 @@ TEST(TdsJournal, ClearKeepsTheBuffers) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::tds_journal_tests

@@ -23,8 +23,7 @@
 
 namespace p3dt_api_test {
 
-using namespace p3dt_test;
-
+using p3dt_test::Gt;
 using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
 using Gt_exact = p3dt::Periodic_3_Delaunay_triangulation_traits_3<Epeck>;
 using T_exact = p3dt::Periodic_3_Delaunay_triangulation_3<Gt_exact>;
@@ -43,7 +42,12 @@ template class p3dt::Periodic_3_Delaunay_triangulation_3<p3dt_test::Gt>;
 template class p3dt::Periodic_3_Delaunay_triangulation_3<p3dt_test::Gt, p3dt_api_test::Info_tds>;
 template class p3dt::Periodic_3_Delaunay_triangulation_3<p3dt_api_test::Gt_exact>;
 
-namespace p3dt_api_test {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::triangulation_api_tests {
+
+using namespace p3dt_api_test;
+
 namespace {
 
 // A triangulation together with its points, for "unchanged" checks.
@@ -1026,4 +1030,5 @@ TEST(Api, RangeInsertionCanBeCancelled) {
 }
 
 }  // namespace
-}  // namespace p3dt_api_test
+
+} // namespace p3dt_test::triangulation_api_tests

@@ -20,9 +20,11 @@
 #include <string>
 #include <vector>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::triangulation_covering_tests {
 
-using namespace p3dt_test;
+namespace {
 
 // What must hold in any state, from exact facts only:
 //  * without the 1-sheet guarantee (covering or checked 1 sheet) some edge is long: with none
@@ -130,7 +132,9 @@ TEST(Covering, EdgeCriterionSwitchOneByOne) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const bool was_1_cover = t.is_1_cover(), was_guaranteed = t.is_1_cover_guaranteed();
       handles.push_back(t.insert(pts[i]));
-      ASSERT_TRUE(valid(t)) << "after point #" << i;
+      if (check_after_step(i, pts.size())) {
+        ASSERT_TRUE(valid(t)) << "after point #" << i;
+      }
       if (was_guaranteed) {
         ASSERT_TRUE(t.is_1_cover_guaranteed()) << "lost the guarantee at point #" << i;
       }
@@ -368,7 +372,9 @@ TEST(Covering, ExplicitConversion) {
       for (const Point_3& p : all) {  // sorted along x: the SC test fails while half is empty
         handles.push_back(t.insert(p));
         pts.push_back(p);
-        ASSERT_TRUE(valid(t));
+        if (check_after_step(pts.size() - 1, all.size())) {
+          ASSERT_TRUE(valid(t));
+        }
         if (!t.is_1_cover() && t.is_triangulation_in_1_sheet()) break;
       }
       if (t.is_1_cover() || !t.is_triangulation_in_1_sheet()) continue;
@@ -403,3 +409,5 @@ TEST(Covering, ExplicitConversion) {
 }
 
 }  // namespace
+
+} // namespace p3dt_test::triangulation_covering_tests

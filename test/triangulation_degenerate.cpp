@@ -20,9 +20,11 @@
 #include <string>
 #include <vector>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::triangulation_degenerate_tests {
 
-using namespace p3dt_test;
+namespace {
 
 struct Degenerate_set {
   std::string name;
@@ -258,3 +260,5 @@ TEST(Degenerate, GridGivenOnTheUpperFaces) {
 }
 
 }  // namespace
+
+} // namespace p3dt_test::triangulation_degenerate_tests

@@ -14,9 +14,11 @@
 #include <utility>
 #include <vector>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::triangulation_move_tests {
 
-using namespace p3dt_test;
+namespace {
 
 // A dyadic point near p: p + delta·(random in [-1,1)^3), delta = c·2^-b, unwrapped (it may
 // leave the domain; the library wraps it).
@@ -557,3 +559,5 @@ TEST(Move, BulkRejectsForeignHandlesAndTakesTheLastTarget) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::triangulation_move_tests

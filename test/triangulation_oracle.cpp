@@ -16,14 +16,18 @@
 #include <iostream>
 #include <vector>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::triangulation_oracle_tests {
 
-using namespace p3dt_test;
+namespace {
 
 using Cgal_traits = CGAL::Periodic_3_Delaunay_triangulation_traits_3<Kernel>;
 using Cgal_triangulation = CGAL::Periodic_3_Delaunay_triangulation_3<Cgal_traits>;
 
-const std::vector<std::size_t> range_sizes = {1, 2, 3, 5, 10, 20, 50, 100, 300, 1000, 3000, 10000};
+// Under P3DT_TEST_SCALE the largest range keeps at least 5000 points: past the removal of the
+// scaffold's dummies (after 4096 points in a cube), so that 1-sheet insertion follows it.
+const std::vector<std::size_t> range_sizes = {1, 2, 3, 5, 10, 20, 50, 100, 300, 1000, 3000, scaled(10000, 5000)};
 // The largest one-by-one set costs the most (is_valid() after every insertion): under
 // P3DT_TEST_SCALE it keeps at least 500 points, well past the switch to 1 sheet.
 const std::vector<std::size_t> one_by_one_sizes = {1, 2, 3, 5, 10, 20, 50, 100, 300, scaled(1000, 500)};
@@ -109,3 +113,5 @@ TEST(Oracle, SameAsCgalUnitCube) { against_cgal(unit_cube); }
 TEST(Oracle, SameAsCgalBigCube) { against_cgal(big_cube); }
 
 }  // namespace
+
+} // namespace p3dt_test::triangulation_oracle_tests

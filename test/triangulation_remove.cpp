@@ -15,9 +15,11 @@
 #include <string>
 #include <vector>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::triangulation_remove_tests {
 
-using namespace p3dt_test;
+namespace {
 
 // The vertex of the point p (an original), or a null handle.
 T::Vertex_handle vertex_at(const T& t, const Point_3& p) {
@@ -191,3 +193,5 @@ TEST(Remove, OtherHandlesAndInfoSurvive) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::triangulation_remove_tests

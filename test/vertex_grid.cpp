@@ -20,9 +20,12 @@
 #include <random>
 #include <vector>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::vertex_grid_tests {
+
 namespace {
 
-using namespace p3dt_test;
 using Grid = p3dt::internal::Vertex_grid<T::Vertex_handle>;
 
 struct Box {
@@ -173,3 +176,5 @@ TEST(VertexGrid, ForgetAndRenote) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::vertex_grid_tests

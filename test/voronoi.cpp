@@ -22,9 +22,12 @@
 #include <set>
 #include <thread>
 
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::voronoi_tests {
+
 namespace {
 
-using namespace p3dt_test;
 using Exact = CGAL::Exact_rational;
 
 constexpr double tolerance = 1e-9; // relative to the box volume, see doc/analysis.md
@@ -396,3 +399,5 @@ TEST(Voronoi, ExactVolumesRefuseCoordinatesThatAreNotDoubles) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::voronoi_tests

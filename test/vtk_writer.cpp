@@ -16,9 +16,11 @@
 #include <regex>
 #include <sstream>
 
-namespace {
+// Inside p3dt_test, in a namespace of its own: a unity build joins test files, and names from
+// p3dt_test must not lose to another file's.
+namespace p3dt_test::vtk_writer_tests {
 
-using namespace p3dt_test;
+namespace {
 
 std::string to_text(const p3dt::Vtk_unstructured_grid& g) {
   std::ostringstream s;
@@ -157,3 +159,5 @@ TEST(VtkWriter, ReferenceFilesForAnIndependentReader) {
 }
 
 } // namespace
+
+} // namespace p3dt_test::vtk_writer_tests

@@ -453,15 +453,16 @@ std::size_t morton_descents(const Tr& t) {
   return descents;
 }
 
-// Inserts the points one by one, checking is_valid() after each insertion and that insert()
-// returns an original vertex.
+// Inserts the points one by one, checking is_valid() after each insertion (under
+// P3DT_TEST_SCALE after a share of them: check_after_step()) and that insert() returns an
+// original vertex.
 template <class Tr, class Points>
 ::testing::AssertionResult insert_one_by_one(Tr& t, const Points& pts) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const auto v = t.insert(pts[i]);
     if (t.original(v) != v)
       return ::testing::AssertionFailure() << "insert() returned a copy for point #" << i << " (" << pts[i] << ")";
-    if (!t.is_valid())
+    if (check_after_step(i, pts.size()) && !t.is_valid())
       return ::testing::AssertionFailure() << "invalid after inserting point #" << i << " (" << pts[i] << ")";
   }
   return ::testing::AssertionSuccess();

@@ -35,6 +35,15 @@ inline std::size_t scaled(std::size_t n, std::size_t floor) {
   return std::min(n, std::max(s, floor));
 }
 
+// Whether a loop's check after step i of n runs: after every step at full scale; under
+// P3DT_TEST_SCALE = s after every ⌈1/s⌉-th step and after the last. For checks that cost
+// O(size) per step (is_valid() after each insertion, 27 times the cells in the covering, often
+// in exact arithmetic): the sanitizer builds still take every step, and check a share of them.
+inline bool check_after_step(std::size_t i, std::size_t n) {
+  const auto stride = static_cast<std::size_t>(std::ceil(1 / test_scale()));
+  return (i + 1) % stride == 0 || i + 1 == n;
+}
+
 // The side k of a k×k×k grid or lattice, scaled so that its point count scales by the factor
 // (k times its cube root, rounded up), but never below floor (nor above k).
 inline int scaled_side(int k, int floor) {

@@ -42,6 +42,19 @@ target_include_directories(p3dt INTERFACE
 target_compile_features(p3dt INTERFACE cxx_std_17)
 target_link_libraries(p3dt INTERFACE CGAL::CGAL)
 
+# Threads (optional): p3dt::p3dt_parallel adds TBB through CGAL::TBB_support, which makes a
+# data structure tagged CGAL::Parallel_tag usable, and with it the parallel range insertion.
+find_package(TBB QUIET)
+if(TBB_FOUND)
+  include(CGAL_TBB_support)
+  add_library(p3dt_parallel INTERFACE)
+  add_library(p3dt::p3dt_parallel ALIAS p3dt_parallel)
+  target_link_libraries(p3dt_parallel INTERFACE p3dt CGAL::TBB_support)
+  message(STATUS "p3dt: TBB ${TBB_VERSION} found: p3dt::p3dt_parallel")
+else()
+  message(STATUS "p3dt: TBB not found (Debian: libtbb-dev): no p3dt::p3dt_parallel, no parallel tests")
+endif()
+
 # ---------------------------------------------------------------------------
 # Sub-projects (each one is optional and may not exist yet).
 # ---------------------------------------------------------------------------

@@ -6,6 +6,10 @@
 
 add_executable(p3dt_benchmark p3dt_benchmark.cpp)
 target_link_libraries(p3dt_benchmark PRIVATE p3dt::p3dt)
+# With TBB, the threaded codes p3dt_parallel and cgal_dt3_parallel (--threads N).
+if(TARGET p3dt::p3dt_parallel)
+  target_link_libraries(p3dt_benchmark PRIVATE p3dt::p3dt_parallel)
+endif()
 target_compile_options(p3dt_benchmark PRIVATE -Wall -Wextra)
 
 # What the report prints about the build: compiler, build type and the flags of this target.

@@ -15,6 +15,7 @@
 #include <p3dt/Periodic_3_Delaunay_triangulation_3.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Periodic_3_Delaunay_triangulation_3.h>
 #include <CGAL/Periodic_3_Delaunay_triangulation_traits_3.h>
@@ -26,6 +27,10 @@
 #include <CGAL/Triangulation_hierarchy_vertex_base_3.h>
 #include <CGAL/Triangulation_vertex_base_3.h>
 #include <CGAL/version.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/task_arena.h>
+#endif
 
 #include <boost/version.hpp>
 
@@ -93,6 +98,20 @@ using C_hier_tr = CGAL::Periodic_3_triangulation_hierarchy_3<CGAL::Periodic_3_De
 
 using D_tr = CGAL::Delaunay_triangulation_3<K>;
 using D_fast_tr = CGAL::Delaunay_triangulation_3<K, CGAL::Default, CGAL::Fast_location>;
+
+#ifdef CGAL_LINKED_WITH_TBB
+// The threaded codes (with --threads N): p3dt and CGAL's DT3 over data structures tagged
+// CGAL::Parallel_tag, each run inside a tbb::task_arena of N threads.
+using P_par_tds = CGAL::Triangulation_data_structure_3<
+    CGAL::Triangulation_vertex_base_3<P_gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>,
+    CGAL::Triangulation_cell_base_3<P_gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>, CGAL::Parallel_tag>;
+using P_par_tr = p3dt::Periodic_3_Delaunay_triangulation_3<P_gt, P_par_tds>;
+using D_par_tds = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<K>,
+                                                       CGAL::Delaunay_triangulation_cell_base_3<K>, CGAL::Parallel_tag>;
+using D_par_tr = CGAL::Delaunay_triangulation_3<K, D_par_tds>;
+#endif
+// Threads of the threaded codes (--threads); the others run on one.
+int bench_threads = 1;
 
 using Clock = std::chrono::steady_clock;
 
@@ -294,8 +313,26 @@ void insert_points<D_fast_tr>(D_fast_tr& t, const Point_set& s, Insertion how) {
     t.insert(s.points.begin(), s.points.end());
 }
 
+#ifdef CGAL_LINKED_WITH_TBB
+template <>
+void insert_points<D_par_tr>(D_par_tr& t, const Point_set& s, Insertion how) {
+  if (how == Insertion::one_by_one)
+    for (const Point& p : s.points) t.insert(p);
+  else
+    t.insert(s.points.begin(), s.points.end());
+}
+#endif
+
 template <class T>
 T* make_tr(const Point_set& s) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if constexpr (std::is_same_v<T, D_par_tr>) {
+    // CGAL's lock grid over the points' box (leaked with the triangulation: see Code).
+    const double hi = s.lo + s.c;
+    auto* locks = new typename D_par_tr::Lock_data_structure(CGAL::Bbox_3(s.lo, s.lo, s.lo, hi, hi, s.lo + s.z_stretch * s.c), 50);
+    return new T(locks);
+  } else
+#endif
   if constexpr (std::is_same_v<T, D_tr> || std::is_same_v<T, D_fast_tr>) {
     (void)s;
     return new T();
@@ -305,14 +342,36 @@ T* make_tr(const Point_set& s) {
 }
 
 template <class T>
+constexpr bool is_dt3() {
+#ifdef CGAL_LINKED_WITH_TBB
+  if constexpr (std::is_same_v<T, D_par_tr>) return true;
+#endif
+  return std::is_same_v<T, D_tr> || std::is_same_v<T, D_fast_tr>;
+}
+template <class T>
 Counts counts_of(const T& t) {
-  if constexpr (std::is_same_v<T, D_tr> || std::is_same_v<T, D_fast_tr>) return dt3_counts(t);
+  if constexpr (is_dt3<T>()) return dt3_counts(t);
   else return periodic_counts(t);
+}
+
+// Runs f on the threads a code uses: a task arena of bench_threads for a threaded code.
+template <class F>
+void on_code_threads(bool threaded, F&& f) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if (threaded) {
+    tbb::task_arena arena(bench_threads);
+    arena.execute(f);
+    return;
+  }
+#endif
+  (void)threaded;
+  f();
 }
 
 struct Code {
   std::string name, label;
   bool periodic;
+  bool threaded; // runs on bench_threads threads
   // Builds the triangulation, timing construction + insertion; leaks it (the child process
   // exits right after, so destruction is never timed nor waited for).
   std::function<Counts(const Point_set&, double& seconds, double& cpu_seconds)> timed_build;
@@ -321,20 +380,21 @@ struct Code {
 };
 
 template <class T>
-Code make_code(const std::string& name, const std::string& label, bool periodic, Insertion how) {
-  Code c{name, label, periodic, {}, {}};
-  c.timed_build = [how](const Point_set& s, double& seconds, double& cpu_seconds) {
+Code make_code(const std::string& name, const std::string& label, bool periodic, Insertion how,
+               bool threaded = false) {
+  Code c{name, label, periodic, threaded, {}, {}};
+  c.timed_build = [how, threaded](const Point_set& s, double& seconds, double& cpu_seconds) {
     const double c0 = process_cpu_seconds();
     const Clock::time_point t0 = Clock::now();
     T* t = make_tr<T>(s);
-    insert_points(*t, s, how);
+    on_code_threads(threaded, [&] { insert_points(*t, s, how); });
     seconds = seconds_since(t0);
     cpu_seconds = process_cpu_seconds() - c0;
     return counts_of(*t);
   };
-  c.build_and_destroy = [how](const Point_set& s) {
+  c.build_and_destroy = [how, threaded](const Point_set& s) {
     T* t = make_tr<T>(s);
-    insert_points(*t, s, how);
+    on_code_threads(threaded, [&] { insert_points(*t, s, how); });
     const Counts k = counts_of(*t);
     delete t;
     return k;
@@ -355,6 +415,11 @@ const std::vector<Code>& all_codes() {
       make_code<D_tr>("cgal_dt3_1by1", "CGAL DT3 R^3 (one by one)", false, Insertion::one_by_one),
       make_code<D_fast_tr>("cgal_dt3_fast_1by1", "CGAL DT3 R^3 Fast_location (one by one)", false,
                            Insertion::one_by_one),
+#ifdef CGAL_LINKED_WITH_TBB
+      make_code<P_par_tr>("p3dt_parallel", "p3dt (range, Parallel_tag, --threads)", true, Insertion::range, true),
+      make_code<D_par_tr>("cgal_dt3_parallel", "CGAL DT3 R^3 (range, Parallel_tag, --threads)", false,
+                          Insertion::range, true),
+#endif
   };
   return codes;
 }
@@ -472,10 +537,13 @@ struct Row {
   long long peak_rss = -1, rss_before = -1;
   double bytes_per_vertex = NAN;
   std::uint64_t calls_per_batch = 0;
+  int threads = 1;
   std::string status = "ok";
 
   double us_per_point() const { return n ? median_s / double(n) * 1e6 : NAN; }
-  std::string key() const { return mode + "|" + set + "|" + std::to_string(n) + "|" + code; }
+  std::string key() const {
+    return mode + "|" + set + "|" + std::to_string(n) + "|" + code + "|" + std::to_string(threads);
+  }
 };
 
 double median(std::vector<double> v) {
@@ -527,7 +595,9 @@ const char* usage_text =
     "  --with-1e7            add n = 10^7 to --sizes\n"
     "  --sets LIST           uniform,clustered,cosmo,box500,cuboid114 (default: all five;\n"
     "                        cuboid114, [0,1)^2 x [0,4), runs p3dt and CGAL's DT3 only)\n"
-    "  --codes LIST          p3dt,cgal_periodic,cgal_periodic_large,cgal_dt3 (default: all)\n"
+    "  --codes LIST          p3dt,cgal_periodic,cgal_periodic_large,cgal_dt3 (default), and\n"
+    "                        with TBB the threaded p3dt_parallel, cgal_dt3_parallel\n"
+    "  --threads N           threads of the threaded codes (a tbb::task_arena; default 1)\n"
     "  --repeats N           runs per measurement, the median is reported (default 3)\n"
     "  --no-range            skip the range-insertion mode (to run only --one-by-one/--small)\n"
     "One-by-one insertion (random order, no hints):\n"
@@ -586,6 +656,7 @@ Options parse_options(int argc, char** argv) {
     } else if (a == "--sizes") o.sizes = parse_sizes(value(i));
     else if (a == "--sets") o.sets = split_list(value(i));
     else if (a == "--codes") o.codes = split_list(value(i));
+    else if (a == "--threads") bench_threads = std::max(1, std::atoi(value(i).c_str()));
     else if (a == "--repeats") o.repeats = std::max(1, std::atoi(value(i).c_str()));
     else if (a == "--no-range") o.range = false;
     else if (a == "--one-by-one") o.one_by_one = true;
@@ -651,7 +722,7 @@ std::vector<std::pair<std::string, std::string>> describe_machine() {
   cores << logical << " logical CPUs";
   if (cores_per_socket > 0)
     cores << ", " << cores_per_socket * int(std::max<std::size_t>(1, physical_ids.size())) << " cores";
-  cores << " (hardware_concurrency " << std::thread::hardware_concurrency() << "); all codes single-threaded";
+  cores << " (hardware_concurrency " << std::thread::hardware_concurrency() << "); the codes *_parallel on " << bench_threads << " thread(s) (--threads), the others on one";
   m.emplace_back("cores", cores.str());
   {
     std::ifstream in("/proc/meminfo");
@@ -691,7 +762,7 @@ std::vector<std::pair<std::string, std::string>> describe_machine() {
 
 const char* csv_header =
     "mode,set,n,code,runs,median_s,min_s,max_s,cpu_median_s,us_per_point,ratio_to_p3dt,vertices,cells,sheets,"
-    "cells_agree,peak_rss_bytes,rss_before_bytes,bytes_per_vertex,calls_per_batch,status";
+    "cells_agree,peak_rss_bytes,rss_before_bytes,bytes_per_vertex,calls_per_batch,status,threads";
 
 std::string fmt_double(double v, int prec = 6) {
   if (std::isnan(v)) return "";
@@ -713,7 +784,7 @@ void write_csv(const std::string& file, const std::vector<std::pair<std::string,
         << fmt_double(r.cpu_median_s, 9) << ',' << fmt_double(r.us_per_point()) << ',' << fmt_double(r.ratio_to_p3dt, 4) << ',' << r.vertices << ','
         << r.cells << ',' << r.sheets << ',' << r.cells_agree << ',' << r.peak_rss << ',' << r.rss_before
         << ',' << fmt_double(r.bytes_per_vertex, 5) << ',' << r.calls_per_batch << ','
-        << clean_field(r.status) << '\n';
+        << clean_field(r.status) << ',' << r.threads << '\n';
   }
 }
 
@@ -781,6 +852,7 @@ void read_csv(const std::string& file, std::vector<Row>& rows, std::vector<std::
     r.bytes_per_vertex = num("bytes_per_vertex");
     r.calls_per_batch = count("calls_per_batch");
     r.status = field("status").empty() ? "ok" : field("status");
+    r.threads = std::max(1, int(count("threads"))); // files from before the column: 1
     rows.push_back(r);
   }
 }
@@ -884,16 +956,16 @@ void sort_rows(std::vector<Row>& rows) {
 void detail_table(std::ostream& md, const std::vector<Row>& rows, const std::string& mode) {
   const bool small = mode == "small";
   if (small)
-    md << "| set | n | code | per call | min | max | CPU per call | × p3dt | calls/batch | batches | vertices | "
-          "cells | sheets | agree |\n"
-          "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
+    md << "| set | n | code | threads | per call | min | max | CPU per call | × p3dt | calls/batch | batches | "
+          "vertices | cells | sheets | agree |\n"
+          "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
   else
-    md << "| set | n | code | median | min | max | CPU | µs/point | × " << reference_code(mode)
+    md << "| set | n | code | threads | median | min | max | CPU | µs/point | × " << reference_code(mode)
        << " | vertices | cells | sheets | agree | peak RSS MiB | B/vertex |\n"
-          "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|---:|---:|\n";
+          "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|---:|---:|\n";
   for (const Row& r : rows) {
     if (r.mode != mode) continue;
-    md << "| " << r.set << " | " << r.n << " | " << r.code << " | ";
+    md << "| " << r.set << " | " << r.n << " | " << r.code << " | " << r.threads << " | ";
     if (r.status != "ok") {
       md << "FAILED: " << clean_field(r.status) << " |";
       for (int i = 0; i < (small ? 10 : 11); ++i) md << " |";
@@ -1014,6 +1086,7 @@ Row measure(const std::string& mode, const Point_set& s, const Code& code, int r
   row.set = s.name;
   row.n = s.points.size();
   row.code = code.name;
+  row.threads = code.threaded ? bench_threads : 1;
   std::vector<double> times, cpu_times, bpv;
   std::vector<long long> peaks, befores;
   for (int rep = 0; rep < repeats; ++rep) {

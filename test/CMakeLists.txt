@@ -27,6 +27,10 @@ endif()
 if(P3DT_TEST_SOURCES)
   add_executable(p3dt_tests ${P3DT_TEST_SOURCES})
   target_link_libraries(p3dt_tests PRIVATE p3dt::p3dt GTest::gtest_main Threads::Threads)
+  # With TBB, the tests of the parallel insertion (test/parallel_insertion.cpp) are built too.
+  if(TARGET p3dt::p3dt_parallel)
+    target_link_libraries(p3dt_tests PRIVATE p3dt::p3dt_parallel)
+  endif()
   # Lets tests write #include "support/oracle.h".
   target_include_directories(p3dt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(p3dt_tests PRIVATE -Wall -Wextra)
@@ -97,6 +101,7 @@ add_test(NAME consumer_package
     "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
     "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
     "-DCONSUMER_CGAL_DIR=${CGAL_DIR}"
+    "-DP3DT_EXPECT_PARALLEL=$<BOOL:${TBB_FOUND}>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer_package PROPERTIES
   TIMEOUT 900

@@ -15,6 +15,10 @@
 
 #include <p3dt/internal/Tds_access.h>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/task_arena.h>
+#endif
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -291,6 +295,58 @@ TEST(ExceptionSafety, RangeInsertion) {
   }
   EXPECT_GT(partial, 0) << "no failure fell after the first new point";
 }
+
+#ifdef CGAL_LINKED_WITH_TBB
+// Range insertion on 2 threads (internal/Parallel_insertion.h), an allocation failing at one of
+// 40 indices spread over a complete run's allocations, on whichever thread makes it (which one
+// that is varies from run to run): the exception reaches the caller, and the triangulation is
+// valid and the one of the points it holds.
+TEST(ExceptionSafety, ParallelRangeInsertion) {
+  using Parallel_tds = CGAL::Triangulation_data_structure_3<
+      CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>,
+      CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>, CGAL::Parallel_tag>;
+  using PT = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, Parallel_tds>;
+  const std::vector<Point_3> pts = random_dyadic_points(scaled(12000, 10000), unit_cube, 44);
+  const Point_ids<> ids(pts);
+  const T reference(pts.begin(), pts.end());
+  const Snapshot expected = snapshot(reference, ids);
+  tbb::task_arena arena(2);
+  const long plenty = 1L << 40;
+  fault::budget = plenty;
+  {
+    PT t;
+    arena.execute([&] { t.insert(pts.begin(), pts.end()); });
+  }
+  const long total = plenty - fault::budget;
+  fault::budget = -1;
+  long threw_partway = 0;
+  for (long k = total / 80; k < total; k += total / 40) {
+    PT t;
+    fault::fired = false;
+    fault::budget = k;
+    bool threw = false;
+    try {
+      arena.execute([&] { t.insert(pts.begin(), pts.end()); });
+    } catch (const std::bad_alloc&) {
+      threw = true;
+    }
+    fault::budget = -1;
+    ASSERT_TRUE(valid(t)) << "allocation #" << k;
+    if (!threw) {
+      EXPECT_TRUE(snapshot(t, ids) == expected) << "allocation #" << k;
+      continue;
+    }
+    std::vector<Point_3> held;
+    for (auto v = t.unique_vertices_begin(); v != t.unique_vertices_end(); ++v) held.push_back(v.base()->point());
+    if (held.size() > 4096 && held.size() < pts.size()) ++threw_partway; // past the scaffold: in parallel
+    const T fresh(held.begin(), held.end());
+    EXPECT_TRUE(snapshot(t, ids) == snapshot(fresh, ids)) << "allocation #" << k;
+  }
+  std::cout << "  parallel range insertion: " << total << " allocations, " << threw_partway
+            << " of 40 failures left a partial triangulation" << std::endl;
+  EXPECT_GT(threw_partway, 0);
+}
+#endif
 
 // A range of pts into the empty triangulation with each allocation failing in turn: a run
 // that completes gives the reference triangulation, one that throws is valid and goes to

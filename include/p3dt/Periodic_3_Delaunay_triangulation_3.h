@@ -348,7 +348,8 @@ public:
   /// exception propagates and the triangulation is valid and holds the points inserted before
   /// it (each insertion has the strong guarantee; a vertex whose Info assignment threw keeps a
   /// default-constructed Info). `is_large_point_set` is accepted for CGAL compatibility and
-  /// ignored: there is no start-up cost to avoid.
+  /// ignored: there is no start-up cost to avoid. With a data structure tagged CGAL::Parallel_tag
+  /// it runs on the threads of the current TBB arena, with the same result (doc/user_guide.md).
   template <class InputIterator>
   std::ptrdiff_t insert(InputIterator first, InputIterator last, bool is_large_point_set = false) {
     (void)is_large_point_set;

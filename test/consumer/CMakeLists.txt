@@ -11,3 +11,11 @@ find_package(p3dt 0.1 REQUIRED)
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE p3dt::p3dt)
+
+# The threaded consumer: the component "parallel" when TBB is installed (it is in CI).
+find_package(p3dt 0.1 COMPONENTS parallel)
+if(p3dt_parallel_FOUND)
+  add_executable(consumer_parallel main.cpp)
+  target_compile_definitions(consumer_parallel PRIVATE P3DT_CONSUMER_PARALLEL)
+  target_link_libraries(consumer_parallel PRIVATE p3dt::p3dt_parallel)
+endif()

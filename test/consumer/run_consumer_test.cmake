@@ -105,4 +105,14 @@ endif()
 
 p3dt_run_step(run "${exe}")
 message(STATUS "[consumer_package] consumer output:\n${step_output}")
+
+# The threaded consumer (component "parallel"), built when the prefix's p3dt found TBB; the
+# test requires it when this build tree has p3dt::p3dt_parallel.
+get_filename_component(exe_dir "${exe}" DIRECTORY)
+if(EXISTS "${exe_dir}/consumer_parallel")
+  p3dt_run_step(run_parallel "${exe_dir}/consumer_parallel")
+  message(STATUS "[consumer_package] consumer_parallel output:\n${step_output}")
+elseif(P3DT_EXPECT_PARALLEL)
+  message(FATAL_ERROR "[consumer_package] consumer_parallel was not built, though TBB was found")
+endif()
 message(STATUS "[consumer_package] passed")

@@ -18,7 +18,8 @@ using Test_core = p3dt::internal::Triangulation_core<Gt, T::Tds>;
 
 /// The torus cells of the stored cells (lifts from the core); each class must be stored
 /// copies() times (a failed expectation otherwise).
-inline Canonical_triangulation canonical_core_cells(const Test_core& core, const Point_ids<>& id) {
+template <class Core = Test_core>
+Canonical_triangulation canonical_core_cells(const Core& core, const Point_ids<>& id) {
   std::map<Canonical_cell, std::size_t> count;
   for (auto c = core.tds().cells_begin(); c != core.tds().cells_end(); ++c) {
     Canonical_cell cell;

@@ -11,6 +11,7 @@
 #define P3DT_INTERNAL_RANGE_INSERTION_H
 
 #include <p3dt/internal/Draining_sequence.h>
+#include <p3dt/internal/Parallel_insertion.h>
 #include <p3dt/internal/Scaffold_lattice.h>
 
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
@@ -45,6 +46,10 @@ template <class Vertex_handle>
 void assign_info(Vertex_handle v, const Vertex_slot<Vertex_handle>& x) {
   (*x.table)[x.index] = v;
 }
+template <class Info>
+struct Is_vertex_slot : std::false_type {};
+template <class Vertex_handle>
+struct Is_vertex_slot<Vertex_slot<Vertex_handle>> : std::true_type {};
 } // namespace internal
 
 /// `Info` is the info type of a range of (point, info) pairs; void for a range of points.
@@ -73,6 +78,11 @@ private:
   void insert_one(std::size_t n);
   bool end_of_scaffold(std::size_t n);
   void drop_scaffold();
+  bool may_go_parallel(std::size_t n) const;
+  bool run_in_parallel(std::size_t first);
+  bool run_sequentially(const std::vector<std::size_t>& pending, std::size_t done,
+                        std::vector<std::pair<Vertex_handle, std::size_t>>& hits);
+  void resolve_duplicates(std::size_t first, std::vector<std::pair<Vertex_handle, std::size_t>>& hits);
 
   Periodic_3_Delaunay_triangulation_3& t_;
   Progress& progress_;
@@ -85,6 +95,7 @@ private:
   bool on_scaffold_ = false, may_lift_ = false;
   std::size_t scaffold_until_ = 0;
   Cell_handle hint_;
+  int threads_ = internal::insertion_threads<typename Core::Tds>();
 };
 
 template <class Gt, class Tds_>
@@ -144,6 +155,10 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Range_insertion<Info, Progre
   try {
     start_scaffold();
     for (std::size_t n = 0; n < count_; ++n) {
+      if (may_go_parallel(n)) {
+        cancelled = !run_in_parallel(n);
+        break;
+      }
       if (!report(n)) {
         cancelled = true;
         break;
@@ -215,6 +230,107 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Range_insertion<Info, Progre
     return true;
   }
   return false;
+}
+
+// The rest of the range goes in on several threads (internal/Parallel_insertion.h) once the
+// triangulation is 1-sheeted with its guarantee, off the scaffold, and large enough.
+template <class Gt, class Tds_>
+template <class Info, class Progress>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Range_insertion<Info, Progress>::may_go_parallel(std::size_t n) const {
+  if constexpr (!internal::is_parallel_tds<typename Core::Tds>()) {
+    (void)n;
+    return false;
+  } else {
+    return threads_ > 1 && !on_scaffold_ && t_.covering_.mode() == internal::Covering_mode::one_sheet_guaranteed &&
+           count_ - n >= 2 * internal::parallel_min_points_per_worker && internal::parallel_workers_for(t_.core()) >= 2;
+  }
+}
+
+// Points [first, count_) in batches, each in parallel rounds: the rounds of CGAL's spatial sort
+// (a random eighth of the points, then the rest, recursively; each round sorted along a Hilbert
+// curve over the whole domain, so every slab has its share of each). A batch's points left
+// over join the next batch, and those left after the last go in one by one. A point equal to a vertex
+// already in gives it its info as in the sequential order (the last such point in the
+// insertion order wins), whichever thread met it: resolved at the end.
+template <class Gt, class Tds_>
+template <class Info, class Progress>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Range_insertion<Info, Progress>::run_in_parallel(std::size_t first) {
+  std::vector<std::size_t> pending;
+  internal::Parallel_insertion<Core> parallel(t_.core(), threads_);
+  std::vector<std::vector<std::pair<Vertex_handle, std::size_t>>> hits(parallel.workers());
+  auto on_vertex = [&](std::size_t w, std::size_t i, Vertex_handle v, bool created) {
+    if constexpr (with_info) {
+      if (created || internal::Is_vertex_slot<Info>::value) internal::assign_info(v, sorted_infos_[i]);
+      else hits[w].emplace_back(v, i);
+    }
+  };
+  hint_ = Cell_handle(); // the workers may erase it
+  t_.forget_hints();
+  bool complete = true;
+  std::vector<std::size_t> round_ends; // CGAL's Multiscale_sort in 3D: ratio 1/8, threshold 64
+  for (std::size_t e = count_; e > first; e = std::size_t(double(e) * 0.125)) {
+    round_ends.push_back(e);
+    if (e < 64) break;
+  }
+  for (std::size_t n = first; n < count_ && complete;) {
+    const std::size_t end = round_ends.back();
+    round_ends.pop_back();
+    for (; n < end; ++n) pending.push_back(n);
+    t_.grid_.reserve_for(t_.number_of_vertices() + pending.size(), Grid::most_per_bucket_hinted,
+                         t_.tds_.vertices_begin(), t_.tds_.vertices_end());
+    t_.grid_.renote(t_.tds_.vertices_begin(), t_.tds_.vertices_end());
+    complete = parallel.run(sorted_, pending, on_vertex, progress_, n - pending.size(), count_, every_);
+  }
+  t_.grid_.renote(t_.tds_.vertices_begin(), t_.tds_.vertices_end());
+  for (std::size_t w = 1; w < hits.size(); ++w) hits[0].insert(hits[0].end(), hits[w].begin(), hits[w].end());
+  if (complete) complete = run_sequentially(pending, count_ - pending.size(), hits[0]);
+  if constexpr (with_info && !internal::Is_vertex_slot<Info>::value) resolve_duplicates(first, hits[0]);
+  return complete;
+}
+
+// The points the rounds left, in order, as insert_one() would; false when progress stops them.
+template <class Gt, class Tds_>
+template <class Info, class Progress>
+bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Range_insertion<Info, Progress>::run_sequentially(
+    const std::vector<std::size_t>& pending, std::size_t done, std::vector<std::pair<Vertex_handle, std::size_t>>& hits) {
+  for (std::size_t k = 0; k < pending.size(); ++k) {
+    if ((done + k) % every_ == 0 && !progress_(double(done + k) / double(count_))) return false;
+    const std::size_t n = pending[k];
+    const size_type before = t_.number_of_vertices();
+    const Vertex_handle v = t_.insert_validated(sorted_[n], hint_);
+    hint_ = v->cell();
+    if constexpr (with_info) {
+      if (t_.number_of_vertices() != before || internal::Is_vertex_slot<Info>::value)
+        internal::assign_info(v, sorted_infos_[n]);
+      else hits.emplace_back(v, n);
+    }
+  }
+  return true;
+}
+
+// Each vertex met again by a point of [first, count_) takes the info of the last point of the
+// insertion order at its place (the one the sequential insertion would leave).
+template <class Gt, class Tds_>
+template <class Info, class Progress>
+void Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Range_insertion<Info, Progress>::resolve_duplicates(
+    std::size_t first, std::vector<std::pair<Vertex_handle, std::size_t>>& hits) {
+  if (hits.empty()) return;
+  auto by_point = [](const std::pair<Vertex_handle, std::size_t>& a, const std::pair<Vertex_handle, std::size_t>& b) {
+    return a.first->point() < b.first->point();
+  };
+  std::sort(hits.begin(), hits.end(), by_point);
+  hits.erase(std::unique(hits.begin(), hits.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+             hits.end());
+  for (auto& h : hits) h.second = 0;
+  for (std::size_t n = first; n < count_; ++n) {
+    const Point& p = sorted_[n];
+    const auto at = std::lower_bound(hits.begin(), hits.end(), p,
+                                     [](const std::pair<Vertex_handle, std::size_t>& h, const Point& q) {
+                                       return h.first->point() < q;
+                                     });
+    if (at != hits.end() && at->first->point() == p) at->second = n;
+  }
+  for (const auto& h : hits) internal::assign_info(h.first, sorted_infos_[h.second]);
 }
 
 // The dummies go at once, in 1 sheet or in the covering.

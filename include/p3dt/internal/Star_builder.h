@@ -12,6 +12,7 @@
 #include <p3dt/internal/Cache_hints.h>
 #include <p3dt/internal/Offset_arithmetic.h>
 #include <p3dt/internal/Simplicial_complex_test.h>
+#include <p3dt/internal/Tds_access.h>
 #include <p3dt/internal/Tds_journal.h>
 
 #include <algorithm>
@@ -39,8 +40,12 @@ public:
   /// (a 1-sheet triangulation without the guarantee), also verifies that the region lifts to
   /// the universal cover without overlapping its own translates, and that the star to be is
   /// simplicial (Simplicial_complex_test); returns false, marks cleared, when it is not. If a
-  /// predicate or an allocation throws, the marks are cleared.
-  bool find_conflicts(const Core& core, Cell_handle c0, const Point& q, const Offset& kq0, bool check);
+  /// predicate or an allocation throws, the marks are cleared. The region and the cells
+  /// around it must be cells that `admit` accepts (c0 is, by the caller's walk); false, marks
+  /// cleared, when one is not.
+  template <class Admit = Admit_all>
+  bool find_conflicts(const Core& core, Cell_handle c0, const Point& q, const Offset& kq0, bool check,
+                      const Admit& admit = Admit());
 
   /// Replaces the marked conflict region by the star of a new vertex at q (copy `copy`, linked
   /// to `original`), and returns it. With a journal, the replaced cells are kept detached and
@@ -70,7 +75,8 @@ private:
   };
 
   void start_region(Cell_handle c0, const Offset& kq0);
-  bool grow_region(const Core& core, const Point& q, bool check);
+  template <class Admit>
+  bool grow_region(const Core& core, const Point& q, bool check, const Admit& admit);
   bool star_is_simplicial();
   void clear_conflict_marks() noexcept;
   void prepare_star(Core& core, const Point& q, int copy, Vertex_handle original, bool journalled,
@@ -94,13 +100,14 @@ private:
 };
 
 template <class Core>
+template <class Admit>
 bool Star_builder<Core>::find_conflicts(const Core& core, Cell_handle c0, const Point& q, const Offset& kq0,
-                                        bool check) {
+                                        bool check, const Admit& admit) {
   bool ok = true;
   // Every cell is recorded before it is marked, so that the marks can always be cleared.
   try {
     start_region(c0, kq0);
-    ok = grow_region(core, q, check) && (!check || star_is_simplicial());
+    ok = grow_region(core, q, check, admit) && (!check || star_is_simplicial());
   } catch (...) {
     clear_conflict_marks();
     throw;
@@ -123,9 +130,11 @@ void Star_builder<Core>::start_region(Cell_handle c0, const Offset& kq0) {
 }
 
 // Breadth-first over the cells in conflict; false when `check` finds a cell reached at two
-// different lifts (the region overlaps a translate of itself).
+// different lifts (the region overlaps a translate of itself), or when a neighbour of the region
+// (in it, or outside it, to be relinked) is not admitted: tested before its marks are read.
 template <class Core>
-bool Star_builder<Core>::grow_region(const Core& core, const Point& q, bool check) {
+template <class Admit>
+bool Star_builder<Core>::grow_region(const Core& core, const Point& q, bool check, const Admit& admit) {
   // The recorded lift of a cell already reached; only the check asks, and a conflict region has
   // a few dozen cells, so a linear search beats a per-cell index field.
   auto recorded = [](const std::vector<Cell_handle>& cells, const std::vector<Offset>& lifts, Cell_handle c) {
@@ -140,6 +149,7 @@ bool Star_builder<Core>::grow_region(const Core& core, const Point& q, bool chec
     for (; asked < conflicts_.size() && asked <= n + 1; ++asked) prefetch_neighbours_vertices(conflicts_[asked]);
     for (int i = 0; i < 4; ++i) {
       const Cell_handle nb = c->neighbor(i);
+      if (!admit(nb)) return false;
       if (nb->tds_data().is_in_conflict()) {
         if (check && recorded(conflicts_, conflict_lift_, nb) != kq + core.frame_shift(c, i, nb)) return false;
         continue;

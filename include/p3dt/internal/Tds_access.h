@@ -18,6 +18,15 @@
 namespace p3dt {
 namespace internal {
 
+/// The cells a walk or a conflict search may enter: all of them, except for a parallel worker,
+/// which may enter only its own (internal/Parallel_insertion.h).
+struct Admit_all {
+  template <class Cell_handle>
+  constexpr bool operator()(const Cell_handle&) const {
+    return true;
+  }
+};
+
 /// The index of the lowest set bit of a nonzero x.
 inline int lowest_bit(unsigned x) {
 #if defined(__GNUC__)

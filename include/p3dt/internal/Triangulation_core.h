@@ -124,7 +124,11 @@ public:
   }
 
   Offset lift_near(const Point& q, int copy, Cell_handle c, int i) const;
-  Cell_handle walk(const Point& q, Offset& kq, Cell_handle start, Locate_type& lt, int& li, int& lj) const;
+  /// The cell of q at lift kq (in start's frame; kq follows the walk), and where in it q lies.
+  /// Returns a null handle, the moment it reaches one, at a cell that `admit` refuses.
+  template <class Admit = Admit_all>
+  Cell_handle walk(const Point& q, Offset& kq, Cell_handle start, Locate_type& lt, int& li, int& lj,
+                   const Admit& admit = Admit()) const;
 
   // ---- Predicate facade -------------------------------------------------------------------
   // Each test takes the cheapest layer that decides: the kernel's filter on unlifted points,
@@ -291,12 +295,14 @@ Offset Triangulation_core<Gt, Tds>::lift_near(const Point& q, int copy, Cell_han
 // Visibility walk (remembering, stochastic), in the universal cover: kq is the query's lift in
 // the current cell's frame and follows it across each facet.
 template <class Gt, class Tds>
+template <class Admit>
 typename Triangulation_core<Gt, Tds>::Cell_handle
-Triangulation_core<Gt, Tds>::walk(const Point& q, Offset& kq, Cell_handle c, Locate_type& lt, int& li,
-                                  int& lj) const {
+Triangulation_core<Gt, Tds>::walk(const Point& q, Offset& kq, Cell_handle c, Locate_type& lt, int& li, int& lj,
+                                  const Admit& admit) const {
   unsigned rnd = 0x2545F491u;
   int came_from = -1;
   for (;;) {
+    if (!admit(c)) return Cell_handle();
     prefetch_neighbours(c); // the next cell is one of them
     std::array<const Point*, 4> p;
     for (int i = 0; i < 4; ++i) p[std::size_t(i)] = &c->vertex(i)->point();

@@ -59,15 +59,25 @@ void on_threads(int k, F&& f) {
   arena.execute(f);
 }
 
+// The triangulation of the distinct points `pts`: the oracle's at full scale, the sequential
+// class's under P3DT_TEST_SCALE (see below).
+Canonical_triangulation reference_of(const std::vector<Point_3>& pts, const Domain& d) {
+  if (test_scale() == 1) return oracle_of(pts, d);
+  T t(d.iso());
+  t.insert(pts.begin(), pts.end());
+  return canonical_form(t, Point_ids<>(pts));
+}
+
 // The triangulation of `pts` (distinct) on every thread count, against the sequential class
-// (and against the oracle, for a cube, with `oracle`).
+// (and against the oracle, for a cube, with `oracle`, at full scale: the sanitizer runs, which
+// scale, look for races and memory errors, and the oracle costs them most of the time).
 void expect_same_on_every_thread_count(const std::vector<Point_3>& pts, const Domain& d, bool oracle) {
   const Point_ids<> ids(pts);
   T sequential(d.iso());
   sequential.insert(pts.begin(), pts.end());
   ASSERT_TRUE(valid(sequential));
   const Canonical_triangulation reference = canonical_form(sequential, ids);
-  if (oracle) {
+  if (oracle && test_scale() == 1) {
     EXPECT_TRUE(same_as_oracle(reference, oracle_of(pts, d)));
   }
   for (const int k : thread_counts) {
@@ -216,7 +226,7 @@ TEST(Parallel, ProgressAndCancel) {
       EXPECT_EQ(input.count(v->point()), 1u);
       in.push_back(v->point());
     }
-    EXPECT_TRUE(same_as_oracle(canonical_form(part, Point_ids<>(in)), oracle_of(in, d)));
+    EXPECT_TRUE(canonical_form(part, Point_ids<>(in)) == reference_of(in, d));
   }
 }
 
@@ -257,7 +267,7 @@ TEST(Parallel, RoundsLeaveOutOnlyWhatTheyMust) {
     }
     EXPECT_EQ(core.number_of_vertices(), in.size());
     EXPECT_TRUE(p3dt::internal::is_valid_triangulation(core, false));
-    EXPECT_TRUE(same_as_oracle(canonical_core_cells(core, Point_ids<>(in)), oracle_of(in, d)));
+    EXPECT_TRUE(canonical_core_cells(core, Point_ids<>(in)) == reference_of(in, d));
   }
 }
 

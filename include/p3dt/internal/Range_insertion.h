@@ -249,8 +249,8 @@ bool Periodic_3_Delaunay_triangulation_3<Gt, Tds_>::Range_insertion<Info, Progre
 // Points [first, count_) in batches, each in parallel rounds: the rounds of CGAL's spatial sort
 // (a random eighth of the points, then the rest, recursively; each round sorted along a Hilbert
 // curve over the whole domain, so every slab has its share of each). A batch's points left
-// over join the next batch, and those left after the last go in one by one. A point equal to a vertex
-// already in gives it its info as in the sequential order (the last such point in the
+// over join the next batch, and those left after the last go in one by one. A point equal to
+// a vertex already in gives it its info as in the sequential order (the last such point in the
 // insertion order wins), whichever thread met it: resolved at the end.
 template <class Gt, class Tds_>
 template <class Info, class Progress>

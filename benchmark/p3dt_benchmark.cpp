@@ -288,40 +288,23 @@ T* make_periodic(const Point_set& s) {
 }
 
 template <class T>
-void insert_points(T& t, const Point_set& s, Insertion how) {
-  switch (how) {
-  case Insertion::range: t.insert(s.points.begin(), s.points.end(), false); break;
-  case Insertion::range_large: t.insert(s.points.begin(), s.points.end(), true); break;
-  case Insertion::one_by_one:
-    for (const Point& p : s.points) t.insert(p); // random order, no hint
-    break;
-  }
-}
-// CGAL's DT3 has no is_large_point_set argument.
-template <>
-void insert_points<D_tr>(D_tr& t, const Point_set& s, Insertion how) {
-  if (how == Insertion::one_by_one)
-    for (const Point& p : s.points) t.insert(p);
-  else
-    t.insert(s.points.begin(), s.points.end());
-}
-template <>
-void insert_points<D_fast_tr>(D_fast_tr& t, const Point_set& s, Insertion how) {
-  if (how == Insertion::one_by_one)
-    for (const Point& p : s.points) t.insert(p);
-  else
-    t.insert(s.points.begin(), s.points.end());
+constexpr bool is_dt3() {
+#ifdef CGAL_LINKED_WITH_TBB
+  if constexpr (std::is_same_v<T, D_par_tr>) return true;
+#endif
+  return std::is_same_v<T, D_tr> || std::is_same_v<T, D_fast_tr>;
 }
 
-#ifdef CGAL_LINKED_WITH_TBB
-template <>
-void insert_points<D_par_tr>(D_par_tr& t, const Point_set& s, Insertion how) {
-  if (how == Insertion::one_by_one)
-    for (const Point& p : s.points) t.insert(p);
-  else
+template <class T>
+void insert_points(T& t, const Point_set& s, Insertion how) {
+  if (how == Insertion::one_by_one) {
+    for (const Point& p : s.points) t.insert(p); // random order, no hint
+  } else if constexpr (is_dt3<T>()) { // CGAL's DT3 has no is_large_point_set argument
     t.insert(s.points.begin(), s.points.end());
+  } else {
+    t.insert(s.points.begin(), s.points.end(), how == Insertion::range_large);
+  }
 }
-#endif
 
 template <class T>
 T* make_tr(const Point_set& s) {
@@ -333,7 +316,7 @@ T* make_tr(const Point_set& s) {
     return new T(locks);
   } else
 #endif
-  if constexpr (std::is_same_v<T, D_tr> || std::is_same_v<T, D_fast_tr>) {
+  if constexpr (is_dt3<T>()) {
     (void)s;
     return new T();
   } else {
@@ -341,13 +324,6 @@ T* make_tr(const Point_set& s) {
   }
 }
 
-template <class T>
-constexpr bool is_dt3() {
-#ifdef CGAL_LINKED_WITH_TBB
-  if constexpr (std::is_same_v<T, D_par_tr>) return true;
-#endif
-  return std::is_same_v<T, D_tr> || std::is_same_v<T, D_fast_tr>;
-}
 template <class T>
 Counts counts_of(const T& t) {
   if constexpr (is_dt3<T>()) return dt3_counts(t);

@@ -301,8 +301,8 @@ Triangulation_core<Gt, Tds>::walk(const Point& q, Offset& kq, Cell_handle c, Loc
                                   const Admit& admit) const {
   unsigned rnd = 0x2545F491u;
   int came_from = -1;
+  if (!admit(c)) return Cell_handle();
   for (;;) {
-    if (!admit(c)) return Cell_handle();
     prefetch_neighbours(c); // the next cell is one of them
     std::array<const Point*, 4> p;
     for (int i = 0; i < 4; ++i) p[std::size_t(i)] = &c->vertex(i)->point();
@@ -333,6 +333,7 @@ Triangulation_core<Gt, Tds>::walk(const Point& q, Offset& kq, Cell_handle c, Loc
       }
       if (o == CGAL::NEGATIVE) {
         const Cell_handle n = c->neighbor(i);
+        if (!admit(n)) return Cell_handle(); // before anything of n is read but its vertices
         kq += frame_shift(c, i, n);
         came_from = n->index(c);
         c = n;

@@ -33,20 +33,8 @@ using p3dt::internal::Offset;
 using Core = p3dt::internal::Triangulation_core<Gt, T::Tds>;
 using Covering = p3dt::internal::Covering_space<T::Tds>;
 
-void load(const T& t, Core& core) {
-  std::stringstream s;
-  s << t;
-  p3dt::internal::Triangulation_io<Core>::read(s, core);
-}
-
 Canonical_triangulation canonical(const Core& core, const Point_ids<>& id) {
   return canonical_core_cells(core, id);
-}
-
-::testing::AssertionResult valid_core(const Core& core) {
-  if (p3dt::internal::is_valid_triangulation(core, false)) return ::testing::AssertionSuccess();
-  p3dt::internal::is_valid_triangulation(core, true);
-  return ::testing::AssertionFailure() << "invalid (see stderr)";
 }
 
 // A core stand-in for the schedule: one vertex whose star is a 1-cycle (a cell of four times
@@ -115,7 +103,7 @@ TEST_P(Covering_round_trip, ThroughTheCoveringGivesTheSameTriangulation) {
   ASSERT_TRUE(t.is_1_cover());
   ASSERT_EQ(t.is_1_cover_guaranteed(), GetParam() == 0) << how_reached(t);
   Core core(t.geom_traits());
-  load(t, core);
+  load_core(t, core);
   const Point_ids<> id(set.pts);
   const Canonical_triangulation oracle = oracle_of(set.pts, unit_cube);
   ASSERT_TRUE(same_as_oracle(canonical(core, id), oracle));
@@ -177,7 +165,7 @@ TEST(CoveringSpace, TryConvertRefusesAProjectionThatIsNoComplex) {
     ASSERT_TRUE(insert_one_by_one(t, set.pts));
     ASSERT_FALSE(projection_is_simplicial_complex(oracle_of(set.pts, unit_cube)));
     Core core(t.geom_traits());
-    load(t, core);
+    load_core(t, core);
     const std::vector<Cell_record> before = cell_records(core);
     const std::size_t long_edges = core.covering().long_edge_incidences();
     EXPECT_FALSE(core.covering().try_convert_to_1_sheet(core));
@@ -230,7 +218,7 @@ TEST(CoveringSpace, LongEdgesMatchAnExactCount) {
       kept += std::size_t(c->long_edge_count());
     }
     Core core(t.geom_traits());
-    load(t, core);
+    load_core(t, core);
     std::size_t total = 0;
     for (auto c = core.tds().cells_begin(); c != core.tds().cells_end(); ++c) {
       const unsigned m = exact_long_edge_mask(core, c);

@@ -9,17 +9,16 @@
 //    the recorded flag), and with the old points the triangulation is valid again;
 //  * a run stopped by its flip budget returns false, and either undoes to the identical cells or
 //    carries on to the same result.
+#include "support/core_helpers.h"
 #include "support/p3dt_helpers.h"
 
 #include <p3dt/internal/Flip_repair.h>
 #include <p3dt/internal/Triangulation_core.h>
-#include <p3dt/internal/Triangulation_io.h>
 
 #include <gtest/gtest.h>
 
 #include <random>
 #include <set>
-#include <sstream>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -33,12 +32,6 @@ using Core = p3dt::internal::Triangulation_core<Gt, T::Tds>;
 using Flips = p3dt::internal::Flip_repair<Core>;
 using Cell_handle = Core::Cell_handle;
 using Vertex_handle = Core::Vertex_handle;
-
-::testing::AssertionResult valid_core(const Core& core) {
-  if (p3dt::internal::is_valid_triangulation(core, false)) return ::testing::AssertionSuccess();
-  p3dt::internal::is_valid_triangulation(core, true);
-  return ::testing::AssertionFailure() << "invalid (see stderr)";
-}
 
 Point_3 lifted(const Core& core, Cell_handle c, int i, const Offset& shift = Offset()) {
   const Point_3& p = c->vertex(i)->point();
@@ -68,9 +61,7 @@ void load_and_move(Core& core, Moved& m) {
   const std::vector<Point_3> pts = random_dyadic_points(300, unit_cube, 5);
   T t;
   t.insert(pts.begin(), pts.end());
-  std::stringstream s;
-  s << t;
-  p3dt::internal::Triangulation_io<Core>::read(s, core);
+  load_core(t, core);
   std::mt19937 rng(8);
   for (auto v = core.tds().vertices_begin(); v != core.tds().vertices_end(); ++v) {
     if (rng() % 5 != 0) continue;

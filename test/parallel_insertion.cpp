@@ -13,8 +13,6 @@
 
 #include <p3dt/internal/Parallel_insertion.h>
 #include <p3dt/internal/Triangulation_core.h>
-#include <p3dt/internal/Triangulation_io.h>
-#include <p3dt/internal/Validity_test.h>
 
 #include <gtest/gtest.h>
 
@@ -24,7 +22,6 @@
 #include <map>
 #include <random>
 #include <set>
-#include <sstream>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -243,10 +240,8 @@ TEST(Parallel, RoundsLeaveOutOnlyWhatTheyMust) {
     PT t(d.iso());
     t.insert(pts.begin(), pts.begin() + std::ptrdiff_t(first));
     ASSERT_TRUE(t.is_1_cover_guaranteed());
-    std::stringstream stream;
-    stream << t;
     Core core(t.geom_traits());
-    p3dt::internal::Triangulation_io<Core>::read(stream, core);
+    load_core(t, core);
     ASSERT_EQ(core.covering().mode(), p3dt::internal::Covering_mode::one_sheet_guaranteed);
     core.refill_grid();
 
@@ -266,7 +261,7 @@ TEST(Parallel, RoundsLeaveOutOnlyWhatTheyMust) {
       if (!left) in.push_back(pts[i]);
     }
     EXPECT_EQ(core.number_of_vertices(), in.size());
-    EXPECT_TRUE(p3dt::internal::is_valid_triangulation(core, false));
+    EXPECT_TRUE(valid_core(core));
     EXPECT_TRUE(canonical_core_cells(core, Point_ids<>(in)) == reference_of(in, d));
   }
 }

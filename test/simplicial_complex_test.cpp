@@ -8,16 +8,15 @@
 //    with different relative lifts): named lattices (one point: 1-cycles; the 2×2×2 grid:
 //    2-cycles only; the 4×4×4 grid: a simplicial complex), and a growing random set whose
 //    covering goes from "not a complex" to "a complex".
+#include "support/core_helpers.h"
 #include "support/p3dt_helpers.h"
 
 #include <p3dt/internal/Simplicial_complex_test.h>
 #include <p3dt/internal/Triangulation_core.h>
-#include <p3dt/internal/Triangulation_io.h>
 
 #include <gtest/gtest.h>
 
 #include <map>
-#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -32,9 +31,7 @@ using Sc_test = p3dt::internal::Simplicial_complex_test<Core::Vertex_handle, Cor
 // The engine's state of t, as a Triangulation_core of its own (read back from t's stream), lifted
 // into the covering if it is in 1 sheet.
 void load_covering(const T& t, Core& core) {
-  std::stringstream s;
-  s << t;
-  p3dt::internal::Triangulation_io<Core>::read(s, core);
+  load_core(t, core);
   if (core.copies() == 1) core.covering().convert_to_covering(core);
   ASSERT_EQ(core.copies(), 27u);
 }

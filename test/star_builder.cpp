@@ -44,11 +44,6 @@ std::string stream_of(const T& t) {
   s << t;
   return s.str();
 }
-::testing::AssertionResult valid_core(const Core& core) {
-  if (p3dt::internal::is_valid_triangulation(core, false)) return ::testing::AssertionSuccess();
-  p3dt::internal::is_valid_triangulation(core, true);
-  return ::testing::AssertionFailure() << "invalid (see stderr)";
-}
 Canonical_triangulation canonical(const Core& core, const std::vector<Point_3>& pts) {
   return canonical_core_cells(core, Point_ids<>(pts));
 }

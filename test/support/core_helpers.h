@@ -6,15 +6,34 @@
 #include "support/p3dt_helpers.h"
 
 #include <p3dt/internal/Triangulation_core.h>
+#include <p3dt/internal/Triangulation_io.h>
+#include <p3dt/internal/Validity_test.h>
 
 #include <gtest/gtest.h>
 
 #include <map>
+#include <sstream>
 #include <vector>
 
 namespace p3dt_test {
 
 using Test_core = p3dt::internal::Triangulation_core<Gt, T::Tds>;
+
+/// Reads the engine's state of t into core through t's stream (operator<<, Triangulation_io).
+template <class Tr, class Core>
+void load_core(const Tr& t, Core& core) {
+  std::stringstream s;
+  s << t;
+  p3dt::internal::Triangulation_io<Core>::read(s, core);
+}
+
+/// The engine's exact validity test on a core, re-run verbosely (to stderr) when it fails.
+template <class Core = Test_core>
+::testing::AssertionResult valid_core(const Core& core) {
+  if (p3dt::internal::is_valid_triangulation(core, false)) return ::testing::AssertionSuccess();
+  p3dt::internal::is_valid_triangulation(core, true);
+  return ::testing::AssertionFailure() << "invalid (see stderr)";
+}
 
 /// The torus cells of the stored cells (lifts from the core); each class must be stored
 /// copies() times (a failed expectation otherwise).

@@ -470,8 +470,8 @@ private:
 
   std::vector<std::pair<Cell_handle, int>> queue_, stuck_;
   // How many pops ahead run() asks for a queued facet's cell, its neighbours, the neighbours
-  // of the cell across the facet, and that cell's vertices (chosen by measurement: 10^6
-  // points, 5% of the spacing, the first flipping 0.63 s -> 0.53 s).
+  // of the cell across the facet, and that cell's vertices: chosen by measuring the time step's
+  // flips (benchmark/results/history/timestep_series.md).
   static constexpr std::size_t prefetch_cell = 16, prefetch_links = 8, prefetch_across = 4, prefetch_points = 2;
   std::vector<Record> journal_;
   std::vector<Cell_handle> created_, dead_;

@@ -153,7 +153,6 @@ private:
   };
 
   void make_slabs(double shift);
-  double period_ = 1;
   template <class Points>
   void deal(const Points& points, const std::vector<std::size_t>& pending);
   template <class Points, class On_vertex>
@@ -165,6 +164,7 @@ private:
   Core& core_;
   std::vector<Worker> workers_;
   std::size_t active_ = 0; // the workers of the current round: the first active_
+  double period_ = 1;      // the domain's edge across the slabs
   std::atomic<std::size_t> done_{0};
   std::atomic<bool> stop_{false};
 };

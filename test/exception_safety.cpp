@@ -94,16 +94,16 @@ struct No_extra_check {
   }
 };
 
-// Runs `op` on a fresh copy of `base` with the k-th allocation failing, for k = 0, 1, ... until
-// an operation runs without reaching the failing allocation. After each run: valid; if op threw,
-// the same triangulation as `base`; if not, `done(t)` must hold; and `extra(t, threw)` in both
-// cases (handles, info, storage).
+// Runs `op` on a fresh copy of `base` with the k-th allocation failing, for k = 0, stride,
+// 2 stride, ... until an operation runs without reaching the failing allocation. After each run:
+// valid; if op threw, the same triangulation as `base`; if not, `done(t)` must hold; and
+// `extra(t, threw)` in both cases (handles, info, storage).
 template <class Tr, class Op, class Done, class Extra = No_extra_check>
 Injection_report inject_everywhere(const Tr& base, const Point_ids<>& ids, Op op, Done done,
-                                   Extra extra = Extra()) {
+                                   Extra extra = Extra(), long stride = 1) {
   const Snapshot before = snapshot(base, ids);
   Injection_report r;
-  for (long k = 0;; ++k) {
+  for (long k = 0;; k += stride) {
     Tr t(base);
     fault::fired = false;
     fault::budget = k;
@@ -348,7 +348,8 @@ TEST(ExceptionSafety, ParallelRangeInsertion) {
 }
 #endif
 
-// A range of pts into the empty triangulation with each allocation failing in turn: a run
+// A range of pts into the empty triangulation with each allocation failing in turn (every
+// injection_stride()-th under P3DT_TEST_SCALE): a run
 // that completes gives the reference triangulation, one that throws is valid and goes to
 // `after_failure`. Returns the number of failing allocations.
 template <class After_failure>
@@ -358,7 +359,7 @@ long sweep_range_into_empty(const std::vector<Point_3>& pts, After_failure after
   reference.insert(pts.begin(), pts.end());
   const Snapshot expected = snapshot(reference, ids);
   long failed = 0;
-  for (long k = 0;; ++k) {
+  for (long k = 0;; k += injection_stride()) {
     T t;
     fault::fired = false;
     fault::budget = k;
@@ -578,7 +579,7 @@ TEST(ExceptionSafety, RemovalThatGoesBackToTheCovering) {
 
 // Range removal: each removal is atomic, so a failure leaves a valid triangulation with the
 // removals before it done — in the order of the vertices' addresses, which the range removal
-// uses — and the rest not.
+// uses — and the rest not. Every injection_stride()-th allocation fails under P3DT_TEST_SCALE.
 void check_range_removal(const T& base, const std::vector<Point_3>& pts, const std::vector<Point_3>& doomed,
                          bool expect_switch = false) {
   const Point_ids<> ids(pts);
@@ -590,7 +591,7 @@ void check_range_removal(const T& base, const std::vector<Point_3>& pts, const s
   }
   const Snapshot expected = snapshot(reference, ids);
   long points = 0, partial = 0, unchanged = 0, completed = 0;
-  for (long k = 0;; ++k) {
+  for (long k = 0;; k += injection_stride()) {
     T t(base);
     std::vector<T::Vertex_handle> h;
     for (const Point_3& p : doomed) h.push_back(vertex_at(t, p));
@@ -835,7 +836,8 @@ Bulk_case bulk_targets(const T_info& base, const std::vector<Point_3>& pts, doub
   return b;
 }
 
-Injection_report check_bulk(const T_info& base, const std::vector<Point_3>& pts, const Bulk_case& b) {
+Injection_report check_bulk(const T_info& base, const std::vector<Point_3>& pts, const Bulk_case& b,
+                            long stride = 1) {
   const Point_ids<> ids(concat(pts, b.targets));
   T_info reference(base);
   std::vector<std::pair<T_info::Vertex_handle, Point_3>> moves;
@@ -860,7 +862,8 @@ Injection_report check_bulk(const T_info& base, const std::vector<Point_3>& pts,
         for (std::size_t i = 0; i < handles.size(); ++i)
           if (handles[i]->info().value != int(i) || handles[i]->point() != (threw ? pts[i] : b.targets[i])) return false;
         return true;
-      });
+      },
+      stride);
 }
 
 TEST(ExceptionSafety, BulkUpdateByFlips) {
@@ -894,7 +897,7 @@ TEST(ExceptionSafety, BulkUpdateByRebuild) {
   const T_info base = with_info(pts);
   const Bulk_case b = bulk_targets(base, pts, 1.0 / 4, 86);
   ASSERT_TRUE(b.stats.rebuilt);
-  const Injection_report r = check_bulk(base, pts, b);
+  const Injection_report r = check_bulk(base, pts, b, injection_stride());
   EXPECT_GT(r.unchanged, 0);
   // The rebuild's own range insertion absorbs failures of its covering -> 1 sheet switch (a
   // later insertion switches): those runs complete, with the reference result.

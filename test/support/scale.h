@@ -44,6 +44,12 @@ inline bool check_after_step(std::size_t i, std::size_t n) {
   return (i + 1) % stride == 0 || i + 1 == n;
 }
 
+// The step between the allocation indices a fault-injection sweep fails in turn: 1 at full
+// scale (every index); under P3DT_TEST_SCALE = s, ⌈1/s⌉. A sweep reruns the operation once per
+// index, so its cost grows with the square of the operation's allocations: the sanitizer
+// builds still fail allocations in every phase of the operation, at a share of the indices.
+inline long injection_stride() { return static_cast<long>(std::ceil(1 / test_scale())); }
+
 // The side k of a k×k×k grid or lattice, scaled so that its point count scales by the factor
 // (k times its cube root, rounded up), but never below floor (nor above k).
 inline int scaled_side(int k, int floor) {

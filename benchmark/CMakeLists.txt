@@ -84,3 +84,13 @@ set_tests_properties(timestep_benchmark_smoke PROPERTIES TIMEOUT 600 LABELS benc
 add_executable(p3dt_engine_benchmark EXCLUDE_FROM_ALL p3dt_engine_benchmark.cpp)
 target_link_libraries(p3dt_engine_benchmark PRIVATE p3dt::p3dt)
 target_compile_options(p3dt_engine_benchmark PRIVATE -Wall -Wextra)
+
+# The analysis functions (Voronoi volumes, DTFE densities and grid) on 1 and more threads,
+# against the sequential class; needs TBB. Not built by default:
+#   cmake --build build/default --target p3dt_analysis_benchmark
+#   ./benchmark/p3dt_analysis_benchmark --n 1000000 --threads 1,2 --grid 128 --repeat 3
+if(TARGET p3dt::p3dt_parallel)
+  add_executable(p3dt_analysis_benchmark EXCLUDE_FROM_ALL p3dt_analysis_benchmark.cpp)
+  target_link_libraries(p3dt_analysis_benchmark PRIVATE p3dt::p3dt p3dt::p3dt_parallel)
+  target_compile_options(p3dt_analysis_benchmark PRIVATE -Wall -Wextra)
+endif()

@@ -47,6 +47,14 @@ add_executable(time_steps time_steps.cpp)
 target_link_libraries(time_steps PRIVATE p3dt::p3dt)
 target_compile_options(time_steps PRIVATE -Wall -Wextra)
 
+# With TBB, the analysis examples triangulate and compute on several threads (--threads N,
+# examples/threads.h).
+if(TARGET p3dt::p3dt_parallel)
+  foreach(example dtfe_density voronoi_volumes time_steps)
+    target_link_libraries(${example} PRIVATE p3dt::p3dt_parallel)
+  endforeach()
+endif()
+
 # Small runs as tests: each exits non-zero when a check (volume sums, mass conservation, a time
 # step against its rebuild) or a reader round trip fails.
 add_test(NAME example_dtfe_density
@@ -54,7 +62,7 @@ add_test(NAME example_dtfe_density
 add_test(NAME example_dtfe_density_readers COMMAND dtfe_density --self-test)
 add_test(NAME example_time_steps COMMAND time_steps --particles 16 --steps 4)
 add_test(NAME example_voronoi_volumes_fcc
-  COMMAND voronoi_volumes --fcc 3 --box 3 --out ${CMAKE_CURRENT_BINARY_DIR}/voronoi_volumes_fcc.txt)
+  COMMAND voronoi_volumes --fcc 3 --box 3 --threads 1 --out ${CMAKE_CURRENT_BINARY_DIR}/voronoi_volumes_fcc.txt)
 add_test(NAME example_voronoi_volumes_random
   COMMAND voronoi_volumes --points 2000 --out ${CMAKE_CURRENT_BINARY_DIR}/voronoi_volumes_random.txt)
 # Options are checked before any work: an unknown one or a number out of range is an error

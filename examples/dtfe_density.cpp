@@ -18,9 +18,11 @@
 //                      (if built with libpng)
 // It prints the checks (Σ Voronoi volumes = L^3, Σ contiguous volumes = 4 L^3, grid mass =
 // total mass) and exits with status 1 if one fails; `--self-test` instead writes a small set in
-// every input format, reads each back and compares.
+// every input format, reads each back and compares. --threads N (0, the default: all) sets
+// the threads of the triangulation, the volumes and the grid (see threads.h).
 #include "options.h"
 #include "particle_io.h"
+#include "threads.h"
 #include "zeldovich.h"
 #ifdef P3DT_EXAMPLES_HAVE_PNG
 #include "png_slice.h"
@@ -56,7 +58,8 @@ using Gt = p3dt::Periodic_3_Delaunay_triangulation_traits_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<
     std::size_t, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
 using Cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
-using T = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Vb, Cb>>;
+using T = p3dt::Periodic_3_Delaunay_triangulation_3<
+    Gt, CGAL::Triangulation_data_structure_3<Vb, Cb, p3dt_examples::Concurrency_tag>>;
 using Point = T::Point;
 
 namespace ex = p3dt_examples;
@@ -268,12 +271,12 @@ int main(int argc, char** argv) {
   try {
     const ex::Options opt(argc, argv,
                           {"--gadget", "--type", "--hdf5", "--text", "--raw64", "--raw32", "--particles", "--box",
-                           "--redshift", "--seed", "--grid", "--pixels", "--out"},
+                           "--redshift", "--seed", "--grid", "--pixels", "--out", "--threads"},
                           {"--no-vtu", "--self-test", "--help"});
     if (opt.has("--help")) {
       std::cout << "dtfe_density [--gadget F [--type T] | --hdf5 F | --text F --box L | --raw64 F --box L | --raw32 F --box L]\n"
                    "             [--particles N] [--box L] [--redshift Z] [--seed S] [--grid N] [--pixels P]\n"
-                   "             [--out PREFIX] [--no-vtu] [--self-test]\n";
+                   "             [--out PREFIX] [--no-vtu] [--self-test] [--threads N]\n";
       return 0;
     }
     if (opt.has("--self-test")) return self_test();
@@ -285,6 +288,7 @@ int main(int argc, char** argv) {
     const long long seed = opt.integer("--seed", 1, 0, 4294967295LL);
     const int grid_n = int(opt.integer("--grid", 64, 1, 4096)), pixels = int(opt.integer("--pixels", 512, 1, 16384));
     const std::string prefix = opt.text("--out", "dtfe_density");
+    const ex::Thread_limit threads(opt.integer("--threads", 0, 0, 4096));
     Stopwatch total;
     ex::Particles in;
     if (opt.has("--gadget")) in = ex::read_gadget(opt.text("--gadget"), type);
@@ -305,7 +309,7 @@ int main(int argc, char** argv) {
     const double L = in.box, box_volume = L * L * L;
     const std::size_t n = in.position.size();
     if (n == 0) throw std::runtime_error("no particles in the input");
-    std::cout << "dtfe_density: " << in.description << '\n';
+    std::cout << "dtfe_density: " << in.description << ", " << threads.threads() << " thread(s)\n";
 
     std::vector<std::pair<Point, std::size_t>> pts;
     std::vector<Point> points;

@@ -12,10 +12,13 @@
 // info names another particle, or a triangulation with another number of cells than the
 // rebuilt one; CTest runs a small case as example_time_steps.
 //
-//   time_steps [--particles N] [--box L] [--from Z0] [--to Z1] [--steps K] [--seed S]
+//   time_steps [--particles N] [--box L] [--from Z0] [--to Z1] [--steps K] [--seed S] [--threads T]
 //   N particles per side (a power of two; N^3 in all), default 32; L in Mpc/h, default 100.
+//   T (0, the default: all) sets the threads of the first triangulation and of the rebuilds
+//   (threads.h); move_points() runs on one thread.
 
 #include "options.h"
+#include "threads.h"
 #include "zeldovich.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -35,7 +38,8 @@ using Gt = p3dt::Periodic_3_Delaunay_triangulation_traits_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<
     std::size_t, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
 using Cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
-using T = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Vb, Cb>>;
+using T = p3dt::Periodic_3_Delaunay_triangulation_3<
+    Gt, CGAL::Triangulation_data_structure_3<Vb, Cb, p3dt_examples::Concurrency_tag>>;
 using Point = T::Point;
 
 namespace ex = p3dt_examples;
@@ -52,9 +56,10 @@ Point point_of(const std::array<double, 3>& x) { return Point(x[0], x[1], x[2]);
 
 int main(int argc, char** argv) {
   try {
-    const ex::Options opt(argc, argv, {"--particles", "--box", "--from", "--to", "--steps", "--seed"}, {"--help"});
+    const ex::Options opt(argc, argv, {"--particles", "--box", "--from", "--to", "--steps", "--seed", "--threads"},
+                          {"--help"});
     if (opt.has("--help")) {
-      std::cout << "time_steps [--particles N] [--box L] [--from Z0] [--to Z1] [--steps K] [--seed S]\n";
+      std::cout << "time_steps [--particles N] [--box L] [--from Z0] [--to Z1] [--steps K] [--seed S] [--threads T]\n";
       return 0;
     }
     // Every option is checked before any work.
@@ -65,12 +70,13 @@ int main(int argc, char** argv) {
     const double z_to = opt.number("--to", 2.0, 0.0, 1000.0);
     const long long steps = opt.integer("--steps", 8, 1, 10000);
     const long long seed = opt.integer("--seed", 1, 0, 4294967295LL);
+    const ex::Thread_limit threads(opt.integer("--threads", 0, 0, 4096));
 
     const ex::Cosmology cosmology;
     auto particles_at = [&](double z) { return ex::zeldovich_particles(std::size_t(n), box, z, std::uint32_t(seed), cosmology); };
     const ex::Particles start = particles_at(z_from);
     const std::size_t count = start.position.size();
-    std::cout << start.description << '\n';
+    std::cout << start.description << ", " << threads.threads() << " thread(s)\n";
 
     std::vector<std::pair<Point, std::size_t>> indexed;
     for (std::size_t i = 0; i < count; ++i) indexed.emplace_back(point_of(start.position[i]), i);

@@ -13,9 +13,11 @@
 // faces of cospherical configurations, exactly 0 in exact arithmetic) and delaunay_neighbours
 // the Delaunay edges. A duplicate particle gets the row of the particle it coincides with.
 // The program prints the checks (Σ volumes = L^3, Σ contiguous volumes = 4 L^3) and a
-// histogram of face counts, and exits with status 1 if a check fails.
+// histogram of face counts, and exits with status 1 if a check fails. --threads N (0: all)
+// sets the threads of the triangulation and the volumes (see threads.h).
 #include "options.h"
 #include "particle_io.h"
+#include "threads.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
@@ -37,18 +39,19 @@ using Gt = p3dt::Periodic_3_Delaunay_triangulation_traits_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<
     std::size_t, Gt, CGAL::Triangulation_vertex_base_3<Gt, p3dt::Periodic_3_triangulation_ds_vertex_base_3<>>>;
 using Cb = CGAL::Triangulation_cell_base_3<Gt, p3dt::Periodic_3_triangulation_ds_cell_base_3<>>;
-using T = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, CGAL::Triangulation_data_structure_3<Vb, Cb>>;
+using T = p3dt::Periodic_3_Delaunay_triangulation_3<
+    Gt, CGAL::Triangulation_data_structure_3<Vb, Cb, p3dt_examples::Concurrency_tag>>;
 using Point = T::Point;
 
 namespace ex = p3dt_examples;
 
 int main(int argc, char** argv) {
   try {
-    const ex::Options opt(argc, argv, {"--text", "--raw64", "--raw32", "--box", "--fcc", "--points", "--seed", "--out"},
+    const ex::Options opt(argc, argv, {"--text", "--raw64", "--raw32", "--box", "--fcc", "--points", "--seed", "--out", "--threads"},
                           {"--help"});
     if (opt.has("--help")) {
       std::cout << "voronoi_volumes [--text F | --raw64 F | --raw32 F] [--box L] [--fcc K] [--points N]"
-                   " [--seed S] [--out FILE]\n";
+                   " [--seed S] [--out FILE] [--threads N]\n";
       return 0;
     }
     // Every option is checked before any work.
@@ -56,6 +59,7 @@ int main(int argc, char** argv) {
     const long long fcc = opt.integer("--fcc", 4, 1, 1000);
     const long long points = opt.integer("--points", 10000, 1, 1000000000);
     const long long seed = opt.integer("--seed", 1, 0, 4294967295LL);
+    const ex::Thread_limit threads(opt.integer("--threads", 0, 0, 4096));
     const auto start = std::chrono::steady_clock::now();
     ex::Particles in;
     in.box = box;
@@ -89,7 +93,8 @@ int main(int argc, char** argv) {
     T t(Gt::Iso_cuboid_3(0, 0, 0, L, L, L));
     t.insert(pts.begin(), pts.end());
     std::cout << "  " << t.number_of_vertices() << " vertices, " << t.number_of_cells() << " cells, "
-              << (t.is_1_cover() ? "1 sheet" : "27-sheeted covering") << '\n';
+              << (t.is_1_cover() ? "1 sheet" : "27-sheeted covering") << ", " << threads.threads()
+              << " thread(s)\n";
 
     const auto volume = p3dt::voronoi_volumes(t, p3dt::Info_index(), n);
     const auto contiguous = p3dt::contiguous_voronoi_volumes(t, p3dt::Info_index(), n);

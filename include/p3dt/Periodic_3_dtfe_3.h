@@ -10,6 +10,10 @@
 // a vertex's input index, by default `v->info()`). All functions work in the 1-sheeted torus
 // and in the 27-sheeted covering. Arithmetic is double, every construction made relative to a
 // vertex of the cell (never at the rounded lifted coordinates p + k·c).
+//
+// Threads: dtfe_densities() and dtfe_grid() run on several threads as the volume functions of
+// Periodic_3_voronoi_3.h do (a Parallel_tag data structure), with the same result on any
+// number of threads.
 #ifndef P3DT_PERIODIC_3_DTFE_3_H
 #define P3DT_PERIODIC_3_DTFE_3_H
 
@@ -180,11 +184,8 @@ std::vector<double> dtfe_grid(const Tr& t, const std::vector<double>& field, int
                           CGAL::to_double(t.domain().zmin())},
                          {edges.x / n, edges.y / n, edges.z / n},
                          n};
-  internal::Voxel_integrator integrate(g);
-  internal::Progress_reporter report(progress, t.number_of_cells());
-  std::size_t done = 0;
-  for (auto c : t.unique_cell_handles()) {
-    if (!report(done++)) return {};
+  auto terms = [&t, &field, &index, &edges, nn, integrate = internal::Voxel_integrator(g)](
+                   typename Tr::Cell_handle c, auto&& emit) mutable {
     const auto r = internal::cell_frame<double>(t, c, 0, edges);
     const auto p0 = t.point(c, 0); // the lifted vertex 0; the others relative to it
     const internal::Vec3<double> base(CGAL::to_double(p0.x()), CGAL::to_double(p0.y()), CGAL::to_double(p0.z()));
@@ -194,12 +195,14 @@ std::vector<double> dtfe_grid(const Tr& t, const std::vector<double>& field, int
       tet.f[std::size_t(i)] = field[index(t.original(c->vertex(i)))];
     }
     integrate(tet, [&](int ix, int iy, int iz, double integral) {
-      grid[std::size_t(ix) + nn * (std::size_t(iy) + nn * std::size_t(iz))] += integral;
+      emit(std::size_t(ix) + nn * (std::size_t(iy) + nn * std::size_t(iz)), integral);
     });
-  }
+  };
+  internal::Progress_reporter report(progress, t.number_of_cells());
+  if (!internal::for_each_cell_term<double>(t, terms, [&grid](std::size_t i, double x) { grid[i] += x; }, report))
+    return {};
   const double voxel = g.h[0] * g.h[1] * g.h[2];
   for (double& v : grid) v /= voxel;
-  if (!report.finish()) return {};
   return grid;
 }
 

@@ -16,10 +16,18 @@
 // map (default: `v->info()`, see Info_index), so a simulation code can use them in its own
 // particle order. Entries of indices that no vertex carries (duplicate input points, which map
 // to one vertex) hold internal::missing_value<NT>() — NaN in floating point.
+//
+// Threads: with a data structure tagged CGAL::Parallel_tag, the volume functions run on the
+// threads of the current TBB arena (internal/Cell_terms.h), and their result is the same, bit
+// for bit, on any number of threads. The index map must then be safe to call from several
+// threads at once (Info_index is). Another triangulation of the same points (built on another
+// number of threads, say) has the same cells in another order in memory: its volumes agree up
+// to rounding, exactly with CGAL::Exact_rational.
 #ifndef P3DT_PERIODIC_3_VORONOI_3_H
 #define P3DT_PERIODIC_3_VORONOI_3_H
 
 #include <p3dt/internal/Analysis_support.h>
+#include <p3dt/internal/Cell_terms.h>
 #include <p3dt/internal/Dual_geometry.h>
 #include <p3dt/internal/Tds_access.h>
 
@@ -64,7 +72,8 @@ typename Tr::Point dual(const Tr& t, typename Tr::Cell_handle c) {
 /// Method: each cell contributes, for each of its vertices i and edges (i, j), the signed
 /// volumes of the tetrahedra (p_i, midpoint of ij, circumcentre of a facet through ij,
 /// circumcentre of the cell) — a decomposition of the Voronoi cell that holds for obtuse
-/// cells too (signed pieces cancel). O(number of cells), no allocation but the result.
+/// cells too (signed pieces cancel). O(number of cells); no allocation but the result (and,
+/// on several threads, the terms of the cells in flight).
 ///
 /// `n`: the number of inputs (0: one more than the largest index). `progress`: see
 /// Progress_callback; if it returns false, the result is an empty vector.
@@ -174,10 +183,7 @@ std::vector<NT> voronoi_volumes(const Tr& t, const Index& index, std::size_t n,
   std::vector<NT> volume(n, internal::missing_value<NT>());
   for (auto v : t.unique_vertex_handles()) volume[index(v)] = NT(0);
   const internal::Vec3<NT> edges = internal::domain_edges<NT>(t);
-  internal::Progress_reporter report(progress, t.number_of_cells());
-  std::size_t done = 0;
-  for (auto c : t.unique_cell_handles()) {
-    if (!report(done++)) return {};
+  auto terms = [&t, &index, &edges](typename Tr::Cell_handle c, auto&& emit) {
     const auto r = internal::cell_frame<NT>(t, c, 0, edges); // r[0] is the origin
     const V cc = internal::circumcentre_in_frame(t, c, 0, r);
     std::array<V, 4> facet_cc; // circumcentre of the facet opposite l
@@ -199,10 +205,12 @@ std::vector<NT> voronoi_volumes(const Tr& t, const Index& index, std::size_t n,
         sum += internal::dot(d, internal::cross(facet_cc[std::size_t(l)] - o, x) +
                                     internal::cross(x, facet_cc[std::size_t(k)] - o));
       }
-      volume[index(t.original(c->vertex(i)))] += sum / NT(12);
+      emit(index(t.original(c->vertex(i))), sum / NT(12));
     }
-  }
-  if (!report.finish()) return {};
+  };
+  internal::Progress_reporter report(progress, t.number_of_cells());
+  if (!internal::for_each_cell_term<NT>(t, terms, [&volume](std::size_t i, const NT& x) { volume[i] += x; }, report))
+    return {};
   return volume;
 }
 
@@ -213,15 +221,14 @@ std::vector<NT> contiguous_voronoi_volumes(const Tr& t, const Index& index, std:
   std::vector<NT> volume(n, internal::missing_value<NT>());
   for (auto v : t.unique_vertex_handles()) volume[index(v)] = NT(0);
   const internal::Vec3<NT> edges = internal::domain_edges<NT>(t);
-  internal::Progress_reporter report(progress, t.number_of_cells());
-  std::size_t done = 0;
-  for (auto c : t.unique_cell_handles()) {
-    if (!report(done++)) return {};
+  auto terms = [&t, &index, &edges](typename Tr::Cell_handle c, auto&& emit) {
     const auto r = internal::cell_frame<NT>(t, c, 0, edges);
-    const NT six_v = internal::triple(r[1], r[2], r[3]); // positive: cells are oriented
-    for (int i = 0; i < 4; ++i) volume[index(t.original(c->vertex(i)))] += six_v / NT(6);
-  }
-  if (!report.finish()) return {};
+    const NT v = internal::triple(r[1], r[2], r[3]) / NT(6); // positive: cells are oriented
+    for (int i = 0; i < 4; ++i) emit(index(t.original(c->vertex(i))), v);
+  };
+  internal::Progress_reporter report(progress, t.number_of_cells());
+  if (!internal::for_each_cell_term<NT>(t, terms, [&volume](std::size_t i, const NT& x) { volume[i] += x; }, report))
+    return {};
   return volume;
 }
 
@@ -261,22 +268,32 @@ Voronoi_cell<Tr> voronoi_cell(const Tr& t, typename Tr::Vertex_handle v) {
 template <class Tr, class Index>
 std::vector<std::vector<Voronoi_neighbor>> voronoi_neighbors(const Tr& t, const Index& index, std::size_t n,
                                                              const Progress_callback& progress) {
+  using Cell_handle = typename Tr::Cell_handle;
   n = internal::input_size(t, index, n);
   std::vector<std::vector<Voronoi_neighbor>> out(n);
-  internal::Progress_reporter report(progress, t.number_of_edges());
-  std::size_t done = 0;
-  for (const auto& e : t.unique_edges()) {
-    if (!report(done++)) return {};
-    internal::Vec3<double> d;
-    const internal::Vec3<double> s = internal::dual_face(t, e.first, e.second, e.third, d, nullptr);
-    const double area = internal::dot(d, s) / (2 * std::sqrt(internal::dot(d, d)));
-    const std::size_t a = index(t.original(e.first->vertex(e.second)));
-    const std::size_t b = index(t.original(e.first->vertex(e.third)));
-    const auto k = t.get_offset(e.first, e.third) - t.get_offset(e.first, e.second);
-    out[a].push_back({b, {k[0], k[1], k[2]}, area});
-    out[b].push_back({a, {-k[0], -k[1], -k[2]}, area});
-  }
-  if (!report.finish()) return {};
+  // The edges of t.unique_edges(), in its order: CGAL's edge iterator reports an edge with the
+  // cell of least address around it, in the cells' order, edges (0,1), (0,2), ... (2,3).
+  auto terms = [&t, &index, corners = std::vector<internal::Vec3<double>>()](Cell_handle c, auto&& emit) mutable {
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const typename Tr::Edge e(c, i, j);
+        auto around = t.tds().incident_cells(e);
+        do ++around;
+        while (c < Cell_handle(around));
+        if (Cell_handle(around) != c || !t.is_canonical(e)) continue;
+        internal::Vec3<double> d;
+        const internal::Vec3<double> s = internal::dual_face(t, c, i, j, d, &corners);
+        const double area = internal::dot(d, s) / (2 * std::sqrt(internal::dot(d, d)));
+        const std::size_t a = index(t.original(c->vertex(i))), b = index(t.original(c->vertex(j)));
+        const auto k = t.get_offset(c, j) - t.get_offset(c, i);
+        emit(a, Voronoi_neighbor{b, {k[0], k[1], k[2]}, area});
+        emit(b, Voronoi_neighbor{a, {-k[0], -k[1], -k[2]}, area});
+      }
+  };
+  internal::Progress_reporter report(progress, t.tds().number_of_cells());
+  if (!internal::for_each_cell_term<Voronoi_neighbor>(
+          t, t.cell_handles(), terms, [&out](std::size_t i, const Voronoi_neighbor& x) { out[i].push_back(x); }, report))
+    return {};
   return out;
 }
 

@@ -23,10 +23,10 @@
 #ifndef P3DT_INTERNAL_PARALLEL_INSERTION_H
 #define P3DT_INTERNAL_PARALLEL_INSERTION_H
 
+#include <p3dt/internal/Concurrency.h>
 #include <p3dt/internal/Star_builder.h>
 
 #include <CGAL/number_utils.h>
-#include <CGAL/tags.h>
 
 #include <algorithm>
 #include <array>
@@ -35,36 +35,10 @@
 #include <cstddef>
 #include <exception>
 #include <thread>
-#include <type_traits>
 #include <vector>
-
-#ifdef CGAL_LINKED_WITH_TBB
-#include <tbb/task_arena.h>
-#endif
 
 namespace p3dt {
 namespace internal {
-
-/// Whether the data structure takes concurrent insertions (a Parallel_tag TDS, with TBB).
-template <class Tds>
-constexpr bool is_parallel_tds() {
-#ifdef CGAL_LINKED_WITH_TBB
-  return std::is_convertible<typename Tds::Concurrency_tag, CGAL::Parallel_tag>::value;
-#else
-  return false;
-#endif
-}
-
-/// The threads a range insertion may use: those of the current TBB task arena (its
-/// max_concurrency(), which tbb::global_control and tbb::task_arena set), 1 for a sequential
-/// data structure.
-template <class Tds>
-int insertion_threads() {
-#ifdef CGAL_LINKED_WITH_TBB
-  if constexpr (is_parallel_tds<Tds>()) return std::max(1, tbb::this_task_arena::max_concurrency());
-#endif
-  return 1;
-}
 
 /// A point within this many mean spacings of its slab's boundary waits for a later round
 /// without being tried (its conflict region would most likely reach the next slab).

@@ -95,7 +95,7 @@ private:
   bool on_scaffold_ = false, may_lift_ = false;
   std::size_t scaffold_until_ = 0;
   Cell_handle hint_;
-  int threads_ = internal::insertion_threads<typename Core::Tds>();
+  int threads_ = internal::tds_threads<typename Core::Tds>();
 };
 
 template <class Gt, class Tds_>

@@ -3,105 +3,175 @@
 //
 // The per-cell loop of the analysis functions (Voronoi volumes and neighbours, DTFE densities,
 // the DTFE grid): each cell gives terms, pairs (i, x) that the function folds into its result
-// at index i (a sum, or a list). With a Parallel_tag data structure the cells' terms
-// are computed on several threads, a block of cells at a time, and folded on the calling
-// thread in the order of the cells, the order of the sequential loop: the result is the same,
-// bit for bit, on any number of threads.
+// at index i (a sum, or a list). With a Parallel_tag data structure the cells' terms are
+// computed on several threads (internal::tds_threads(): those of the current TBB arena, run as
+// std::threads), a block of cells at a time, and folded on the calling thread in the order of
+// the cells, the order of the sequential loop: the result is the same, bit for bit, on any
+// number of threads.
 #ifndef P3DT_INTERNAL_CELL_TERMS_H
 #define P3DT_INTERNAL_CELL_TERMS_H
 
 #include <p3dt/internal/Analysis_support.h>
 #include <p3dt/internal/Concurrency.h>
 
-#include <algorithm>
+#include <condition_variable>
 #include <cstddef>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <utility>
 #include <vector>
-
-#ifdef CGAL_LINKED_WITH_TBB
-#include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
-#endif
 
 namespace p3dt {
 namespace internal {
 
-/// Cells per block of the parallel loop (a task), and blocks per thread in one wave.
+/// Cells per block of the parallel loop, and blocks in flight per thread (computed, not yet
+/// folded).
 constexpr std::size_t cell_terms_block = 2048;
-constexpr std::size_t cell_terms_blocks_per_thread = 8;
+constexpr std::size_t cell_terms_blocks_per_thread = 16;
 
-#ifdef CGAL_LINKED_WITH_TBB
-/// The parallel loop of for_each_cell_term(): waves of cells gathered on the calling thread;
-/// while the threads compute the terms of one wave, the calling thread folds the terms of the
-/// one before (and then helps).
+/// The parallel loop of for_each_cell_term(), on `threads` threads (the calling one and
+/// threads - 1 std::threads). A thread takes the next block of cells from the range (under the
+/// lock: the range is walked in order) and computes its terms into one of a ring of slots; the
+/// calling thread folds the slots in block order, and computes blocks while the next one to
+/// fold is not ready. A thread waits when every slot is taken.
 template <class Term, class Tr, class Cells, class Terms, class Fold>
-bool parallel_cell_terms(const Cells& range, const Terms& terms, Fold& fold, Progress_reporter& report, int threads) {
+class Parallel_cell_terms {
   using Cell_handle = typename Tr::Cell_handle;
-  struct Wave {
+  using Iterator = decltype(std::declval<const Cells&>().begin());
+  struct Slot {
     std::vector<Cell_handle> cells;
-    std::vector<std::vector<std::pair<std::size_t, Term>>> terms; // one list per block
-  };
-  Wave waves[2];
-  const std::size_t wave_cells = cell_terms_block * cell_terms_blocks_per_thread * std::size_t(threads);
-  auto next = range.begin();
-  std::size_t gathered = 0;
-  auto gather = [&](Wave& w) {
-    w.cells.clear();
-    for (; next != range.end() && w.cells.size() < wave_cells; ++next) w.cells.push_back(*next);
-    gathered += w.cells.size();
-    w.terms.resize((w.cells.size() + cell_terms_block - 1) / cell_terms_block);
-  };
-  auto compute = [&terms](Wave& w) {
-    tbb::parallel_for(std::size_t(0), w.terms.size(), [&](std::size_t b) {
-      Terms local(terms); // its own scratch buffers
-      std::vector<std::pair<std::size_t, Term>>& out = w.terms[b];
-      out.clear();
-      const std::size_t end = std::min(w.cells.size(), (b + 1) * cell_terms_block);
-      for (std::size_t k = b * cell_terms_block; k < end; ++k)
-        local(w.cells[k], [&out](std::size_t i, const Term& x) { out.emplace_back(i, x); });
-    });
-  };
-  auto fold_wave = [&fold](const Wave& w) {
-    for (const auto& block : w.terms)
-      for (const auto& term : block) fold(term.first, term.second);
+    std::vector<std::pair<std::size_t, Term>> terms;
+    bool ready = false;
   };
 
-  tbb::task_group group;
-  // Waits for the wave in flight before any return or exception leaves this frame.
-  struct Join {
-    tbb::task_group& g;
-    bool armed = true;
-    ~Join() {
-      if (!armed) return;
-      try {
-        g.wait();
-      } catch (...) { // the exception already leaving this frame is the one reported
+public:
+  Parallel_cell_terms(const Cells& cells, const Terms& terms, Fold& fold, Progress_reporter& report, int threads)
+      : next_(cells.begin()), end_(cells.end()), terms_(terms), fold_(fold), report_(report),
+        slots_(cell_terms_blocks_per_thread * std::size_t(threads)), threads_(threads) {}
+
+  /// False if the report asked to stop; rethrows the first exception of any thread.
+  bool run() {
+    std::vector<std::thread> helpers;
+    try {
+      for (int k = 1; k < threads_; ++k) helpers.emplace_back([this] { help(); });
+    } catch (...) {
+      stop_with(std::current_exception());
+    }
+    bool complete = false;
+    try {
+      complete = fold_all();
+    } catch (...) {
+      stop_with(std::current_exception());
+    }
+    for (std::thread& h : helpers) h.join();
+    if (error_) std::rethrow_exception(error_);
+    return complete;
+  }
+
+private:
+  // Under the lock: claims the next block (its cells copied into its slot) if a slot is free;
+  // -1 when no block can be claimed now, -2 when none is left (or the loop stops).
+  long claim() {
+    if (stop_ || next_ == end_) return -2;
+    if (claimed_ >= folded_ + slots_.size()) return -1;
+    Slot& s = slots_[claimed_ % slots_.size()];
+    s.cells.clear();
+    for (; next_ != end_ && s.cells.size() < cell_terms_block; ++next_) s.cells.push_back(*next_);
+    return long(claimed_++);
+  }
+
+  // Outside the lock: the terms of block b, then the slot marked ready.
+  void compute(std::size_t b, Terms& local) {
+    Slot& s = slots_[b % slots_.size()];
+    s.terms.clear();
+    for (const Cell_handle& c : s.cells) local(c, [&s](std::size_t i, const Term& x) { s.terms.emplace_back(i, x); });
+    std::lock_guard<std::mutex> lock(mutex_);
+    s.ready = true;
+    changed_.notify_all();
+  }
+
+  void help() {
+    try {
+      Terms local(terms_); // its own scratch buffers
+      for (;;) {
+        long b;
+        {
+          std::unique_lock<std::mutex> lock(mutex_);
+          changed_.wait(lock, [&] { return (b = claim()) != -1; });
+        }
+        if (b == -2) return;
+        compute(std::size_t(b), local);
+      }
+    } catch (...) {
+      stop_with(std::current_exception());
+    }
+  }
+
+  // The calling thread: folds the blocks in order, computing one whenever the next to fold is
+  // not ready and a block can be claimed.
+  bool fold_all() {
+    Terms local(terms_);
+    std::size_t cells_done = 0;
+    for (;;) {
+      long b = -1;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        for (;;) {
+          if (stop_) return false;
+          if (folded_ < claimed_ && slots_[folded_ % slots_.size()].ready) break;
+          if (folded_ == claimed_ && next_ == end_) return true; // all folded
+          if ((b = claim()) >= 0) break;
+          changed_.wait(lock);
+        }
+      }
+      if (b >= 0) {
+        compute(std::size_t(b), local);
+        continue;
+      }
+      Slot& s = slots_[folded_ % slots_.size()]; // ready: no other thread touches it now
+      for (const auto& term : s.terms) fold_(term.first, term.second);
+      cells_done += s.cells.size();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        s.ready = false;
+        ++folded_;
+        changed_.notify_all();
+      }
+      if (!report_(cells_done)) {
+        stop_with(nullptr);
+        return false;
       }
     }
-  } join{group};
-
-  gather(waves[0]);
-  compute(waves[0]);
-  for (int cur = 0; !waves[cur].cells.empty(); cur ^= 1) {
-    Wave& ahead = waves[cur ^ 1];
-    gather(ahead);
-    if (!ahead.cells.empty()) group.run([&compute, &ahead] { compute(ahead); });
-    fold_wave(waves[cur]);
-    join.armed = false;
-    group.wait(); // rethrows an exception of the wave ahead
-    join.armed = true;
-    if (!report(gathered)) return false;
   }
-  return true;
-}
-#endif
+
+  void stop_with(std::exception_ptr e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (e && !error_) error_ = e;
+    stop_ = true;
+    changed_.notify_all();
+  }
+
+  Iterator next_, end_;
+  const Terms& terms_;
+  Fold& fold_;
+  Progress_reporter& report_;
+  std::vector<Slot> slots_;
+  const int threads_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::size_t claimed_ = 0, folded_ = 0; // blocks
+  bool stop_ = false;
+  std::exception_ptr error_;
+};
 
 /// Calls terms(c, emit) for every cell c of `cells` (a range of t's cell handles, such as
 /// t.unique_cell_handles()), where terms calls emit(i, x) for each of c's terms, and fold(i, x)
 /// for each term in the order of the cells and of the calls. With a Parallel_tag data
-/// structure, terms runs on several threads, each on its own copy of `terms` (a copy per block
-/// of cells: its scratch buffers are its own), and must only read t; fold runs on the calling
-/// thread. False if `report` (counting cells) asked to stop.
+/// structure, terms runs on several threads, each on its own copy of `terms` (its scratch
+/// buffers are its own), and must only read t; fold and report run on the calling thread.
+/// False if `report` (counting cells) asked to stop. An exception of any thread stops the
+/// others and reaches the caller.
 template <class Term, class Tr, class Cells, class Terms, class Fold>
 bool for_each_cell_term(const Tr& t, const Cells& cells, const Terms& terms, Fold fold, Progress_reporter& report) {
 #ifdef CGAL_LINKED_WITH_TBB
@@ -109,7 +179,7 @@ bool for_each_cell_term(const Tr& t, const Cells& cells, const Terms& terms, Fol
   if constexpr (is_parallel_tds<Tds>()) {
     const int threads = tds_threads<Tds>();
     if (threads > 1 && t.tds().number_of_cells() > 2 * cell_terms_block) {
-      if (!parallel_cell_terms<Term, Tr>(cells, terms, fold, report, threads)) return false;
+      if (!Parallel_cell_terms<Term, Tr, Cells, Terms, Fold>(cells, terms, fold, report, threads).run()) return false;
       return report.finish();
     }
   }

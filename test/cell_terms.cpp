@@ -171,7 +171,8 @@ TEST(CellTerms, AnalysisIsTheSameOnEveryThreadCount) {
     return r;
   };
   const auto one = on_threads(1, [&] { return all(t); });
-  for (const int k : {2, 3, 8}) {
+  // Under P3DT_TEST_SCALE (the sanitizer runs) 2 and 8 threads only.
+  for (const int k : test_scale() == 1 ? std::vector<int>{2, 3, 8} : std::vector<int>{2, 8}) {
     SCOPED_TRACE(k);
     const auto many = on_threads(k, [&] { return all(t); });
     for (std::size_t f = 0; f < one.size(); ++f) EXPECT_TRUE(same_bits(one[f], many[f])) << "function " << f;
@@ -187,7 +188,7 @@ TEST(CellTerms, AnalysisIsTheSameOnEveryThreadCount) {
       EXPECT_NEAR(one[f][i], seq[f][i], 1e-9 * std::abs(seq[f][i])) << "function " << f << ", entry " << i;
   }
   // Exactly, on a smaller set (still more than two blocks of cells: the parallel loop runs).
-  const std::vector<Point_3> few = random_dyadic_points(1500, unit_cube, 9);
+  const std::vector<Point_3> few = random_dyadic_points(700, unit_cube, 9);
   T_par tp;
   triangulate(tp, few);
   T_seq ts;

@@ -44,7 +44,11 @@ using Seq_info_tds = CGAL::Triangulation_data_structure_3<
     CGAL::Triangulation_vertex_base_with_info_3<std::size_t, Gt, Vb>, Cb>;
 using T_info = p3dt::Periodic_3_Delaunay_triangulation_3<Gt, Seq_info_tds>;
 
-const std::vector<int> thread_counts = {1, 2, 3, 4, 8};
+// 1, 2, 3, 4 and 8 threads; under P3DT_TEST_SCALE (the sanitizer runs) 2, 3 and 8: one thread
+// runs no concurrent code, and four threads no case that three and eight do not.
+std::vector<int> thread_counts() {
+  return test_scale() == 1 ? std::vector<int>{1, 2, 3, 4, 8} : std::vector<int>{2, 3, 8};
+}
 
 // The sets are large enough for the parallel phase (it starts at 4096 vertices in a cube, with
 // 2048 points left); under P3DT_TEST_SCALE they keep that.
@@ -77,7 +81,7 @@ void expect_same_on_every_thread_count(const std::vector<Point_3>& pts, const Do
   if (oracle && test_scale() == 1) {
     EXPECT_TRUE(same_as_oracle(reference, oracle_of(pts, d)));
   }
-  for (const int k : thread_counts) {
+  for (const int k : thread_counts()) {
     SCOPED_TRACE(std::to_string(k) + " threads");
     PT t(d.iso());
     std::ptrdiff_t added = 0;
@@ -146,7 +150,7 @@ TEST(Parallel, IntoANonEmptyTriangulation) {
   sequential.insert(all.begin(), middle);
   sequential.insert(middle, all.end());
   const Canonical_triangulation reference = canonical_form(sequential, ids);
-  for (const int k : thread_counts) {
+  for (const int k : thread_counts()) {
     SCOPED_TRACE(std::to_string(k) + " threads");
     PT t(d.iso());
     on_threads(k, [&] {
@@ -175,7 +179,7 @@ TEST(Parallel, InfosOfDuplicatePoints) {
   std::map<Point_3, std::size_t> reference;
   for (auto v : sequential.unique_vertex_handles()) reference[v->point()] = v->info();
   ASSERT_EQ(reference.size(), distinct.size());
-  for (const int k : thread_counts) {
+  for (const int k : thread_counts()) {
     SCOPED_TRACE(std::to_string(k) + " threads");
     PT_info t(d.iso());
     on_threads(k, [&] { t.insert(input.begin(), input.end()); });

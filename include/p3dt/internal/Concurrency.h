@@ -15,6 +15,7 @@
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
+#include <tbb/info.h>
 #include <tbb/task_arena.h>
 #endif
 
@@ -32,15 +33,17 @@ constexpr bool is_parallel_tds() {
 }
 
 /// The threads a parallel algorithm on this data structure may use: those of the current TBB
-/// task arena (a tbb::task_arena's size), within the limit of tbb::global_control; 1 for a
+/// task arena (a tbb::task_arena's size, which may exceed the cores), or fewer when a
+/// tbb::global_control holds max_allowed_parallelism below the machine's default; 1 for a
 /// sequential data structure.
 template <class Tds>
 int tds_threads() {
 #ifdef CGAL_LINKED_WITH_TBB
   if constexpr (is_parallel_tds<Tds>()) {
+    int n = std::max(1, tbb::this_task_arena::max_concurrency());
     const std::size_t limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    const int arena = tbb::this_task_arena::max_concurrency();
-    return std::max(1, int(std::min<std::size_t>(limit, std::size_t(std::max(arena, 1)))));
+    if (limit < std::size_t(std::max(1, tbb::info::default_concurrency()))) n = std::min(n, int(std::max<std::size_t>(limit, 1)));
+    return n;
   }
 #endif
   return 1;

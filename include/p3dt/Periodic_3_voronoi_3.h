@@ -17,9 +17,9 @@
 // particle order. Entries of indices that no vertex carries (duplicate input points, which map
 // to one vertex) hold internal::missing_value<NT>() — NaN in floating point.
 //
-// Threads: with a data structure tagged CGAL::Parallel_tag, the volume functions run on the
-// threads of the current TBB arena (internal/Cell_terms.h), and their result is the same, bit
-// for bit, on any number of threads. The index map must then be safe to call from several
+// Threads: with a data structure tagged CGAL::Parallel_tag, the volume functions and
+// voronoi_neighbors() run on the threads of the current TBB arena (internal/Cell_terms.h),
+// with the same result, bit for bit, on any number of threads. The index map must then be safe to call from several
 // threads at once (Info_index is). Another triangulation of the same points (built on another
 // number of threads, say) has the same cells in another order in memory: its volumes agree up
 // to rounding, exactly with CGAL::Exact_rational.

@@ -10,7 +10,6 @@
 #include <CGAL/tags.h>
 
 #include <algorithm>
-#include <cstddef>
 #include <type_traits>
 
 #ifdef CGAL_LINKED_WITH_TBB
@@ -40,10 +39,9 @@ template <class Tds>
 int tds_threads() {
 #ifdef CGAL_LINKED_WITH_TBB
   if constexpr (is_parallel_tds<Tds>()) {
-    int n = std::max(1, tbb::this_task_arena::max_concurrency());
-    const std::size_t limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    if (limit < std::size_t(std::max(1, tbb::info::default_concurrency()))) n = std::min(n, int(std::max<std::size_t>(limit, 1)));
-    return n;
+    const int arena = std::max(1, tbb::this_task_arena::max_concurrency());
+    const auto limit = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    return limit < tbb::info::default_concurrency() ? std::min(arena, limit) : arena; // a limit is at least 1
   }
 #endif
   return 1;
